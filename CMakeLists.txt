@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(sphv VERSION 0.1.0 DESCRIPTION "SPH verification suite" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+option(SPHV_BUILD_TESTS "Build the unit tests and the ctest suite" ON)
+option(SPHV_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(SPHV_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(SuiteSparseSPH REQUIRED)
+
+# Warnings for sphv's own targets only (not for consumers of the package).
+add_library(sphv_warnings INTERFACE)
+target_compile_options(sphv_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${SPHV_WARNINGS_AS_ERRORS}>:-Werror>)
+
+# The commit and build that produced a result are recorded in every output file.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
+  OUTPUT_VARIABLE SPHV_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SPHV_GIT_COMMIT)
+  set(SPHV_GIT_COMMIT "unknown")
+endif()
+
+if(SPHV_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(lib)
+add_subdirectory(verification)
+if(SPHV_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt")
+  add_subdirectory(benchmarks)
+endif()
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/reports/CMakeLists.txt")
+  add_subdirectory(reports)
+endif()

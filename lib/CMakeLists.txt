@@ -1,0 +1,37 @@
+# The core library: kernels, particles, layouts, neighbour search, operators,
+# projection and solvers. Sources are globbed so that adding a formula, kernel
+# or solver is one new file (README "Extending sphv").
+file(GLOB SPHV_LIB_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+add_library(sphv ${SPHV_LIB_SOURCES})
+add_library(sphv::sphv ALIAS sphv)
+target_include_directories(sphv PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(sphv
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE SuiteSparse::cholmod SuiteSparse::spqr $<BUILD_INTERFACE:sphv_warnings>)
+target_compile_features(sphv PUBLIC cxx_std_20)
+set_target_properties(sphv PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# --- install and export: find_package(sphv) gives sphv::sphv ---------------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS sphv EXPORT sphvTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/sphv DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT sphvTargets NAMESPACE sphv:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphv)
+install(FILES "${PROJECT_SOURCE_DIR}/cmake/FindSuiteSparseSPH.cmake"
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphv)
+configure_package_config_file("${PROJECT_SOURCE_DIR}/cmake/sphvConfig.cmake.in"
+  "${CMAKE_CURRENT_BINARY_DIR}/sphvConfig.cmake"
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphv)
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/sphvConfigVersion.cmake"
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/sphvConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/sphvConfigVersion.cmake"
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphv)
+
+if(SPHV_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,48 @@
+#pragma once
+// Particle approximations (method.md §3) evaluated at every particle. Each
+// operator loops over the neighbour lists in parallel (one thread reduces a
+// whole row in neighbour order, so results do not depend on the thread
+// count) and allocates nothing per pair.
+#include <span>
+#include <vector>
+
+#include "sphv/formulas.hpp"
+
+namespace sphv {
+
+/// Density summation rho_i = sum_j m_j W_ij (self included), every particle.
+template <int D>
+std::vector<double> summed_density(const ParticleSet<D>& ps, const NeighborList& nl,
+                                   const Kernel<D>& W);
+
+/// Sets rho_i by summation wherever it is not prescribed (boundary particles
+/// keep rho0, method.md §4).
+template <int D>
+void update_density(ParticleSet<D>& ps, const NeighborList& nl, const Kernel<D>& W);
+
+/// grad rho_i = sum_j m_j gradW_ij (the density gradient of the difference Laplacian).
+template <int D>
+std::vector<Vec<D>> density_gradient(const Discretization<D>& d);
+
+/// Gradient of the scalar field f (one value per particle).
+template <int D>
+std::vector<Vec<D>> gradient(GradientFormula formula, const Discretization<D>& d,
+                             std::span<const double> f);
+
+/// Laplacian of the scalar field f; NaN everywhere when
+/// formula_undefined(formula, kernel) says the formula has no value.
+template <int D>
+std::vector<double> laplacian(LaplacianFormula formula, const Discretization<D>& d,
+                              std::span<const double> f);
+
+/// Laplacian of a vector field, component by component (method.md §3).
+template <int D>
+std::vector<Vec<D>> vector_laplacian(LaplacianFormula formula, const Discretization<D>& d,
+                                     std::span<const Vec<D>> w);
+
+/// Divergence of the vector field w.
+template <int D>
+std::vector<double> divergence(DivergenceFormula formula, const Discretization<D>& d,
+                               std::span<const Vec<D>> w);
+
+}  // namespace sphv

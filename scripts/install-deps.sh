@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs every Debian package sphv needs to build, test, benchmark and report,
+# skipping what is already there. Idempotent; run as root (or with sudo) on
+# Debian 12. `apt-get update` runs only when something is missing.
+set -euo pipefail
+
+packages=(
+  cmake g++ make git
+  libeigen3-dev libsuitesparse-dev
+  libgtest-dev googletest libbenchmark-dev libbenchmark-tools
+  libcli11-dev nlohmann-json3-dev libfmt-dev libginac-dev libnanoflann-dev
+  python3-matplotlib python3-numpy
+  clang libclang-rt-14-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+$SUDO apt-get update -q
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

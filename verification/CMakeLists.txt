@@ -1,0 +1,1 @@
+# The verification harness and the `sphv` command line (later issues).
