@@ -9,13 +9,15 @@ pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 
 # Field expressions: parser, fast evaluator, symbolic derivatives (GiNaC).
 file(GLOB SPHV_EXPR_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/expr/*.cpp")
-add_library(sphv_expr STATIC ${SPHV_EXPR_SOURCES} "${CMAKE_CURRENT_SOURCE_DIR}/harness/build_info.hpp")
+add_library(sphv_expr STATIC ${SPHV_EXPR_SOURCES})
 target_include_directories(sphv_expr PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(sphv_expr PUBLIC sphv PRIVATE PkgConfig::GINAC sphv_warnings)
 
 # The harness: studies, cases, convergence estimation, baselines, results.
 file(GLOB SPHV_HARNESS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/harness/*.cpp")
-add_library(sphv_harness STATIC ${SPHV_HARNESS_SOURCES})
+# OBJECT, not STATIC: case kinds register themselves from static initialisers
+# (harness/case.hpp), which a static archive would drop as unreferenced.
+add_library(sphv_harness OBJECT ${SPHV_HARNESS_SOURCES})
 target_include_directories(sphv_harness PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(sphv_harness PUBLIC sphv sphv_expr nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE sphv_warnings)
