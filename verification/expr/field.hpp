@@ -19,7 +19,8 @@
 
 namespace sphv::expr {
 
-/// A malformed expression; `position` is the 0-based character offset.
+/// A malformed expression; `position` is the 0-based character offset. The
+/// message quotes the expression and names the 1-based character and the problem.
 class ParseError : public std::runtime_error {
  public:
   ParseError(const std::string& what, std::size_t position)
@@ -41,6 +42,12 @@ class Expression {
   }
   /// Exact partial derivative d/d(axis), derived symbolically.
   Expression derivative(int axis) const;
+  /// Exact Laplacian sum_k d2/dx_k^2 over the expression's dim() axes.
+  Expression laplacian() const;
+  /// Exact divergence sum_k d(components[k])/dx_k; components.size() is the dimension.
+  static Expression divergence(const std::vector<Expression>& components);
+  /// True when the value does not depend on x, y, z.
+  bool is_constant() const;
   /// The expression as text (parseable again).
   const std::string& str() const;
   int dim() const;
@@ -48,6 +55,7 @@ class Expression {
   struct Impl;
 
  private:
+  explicit Expression(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
   std::shared_ptr<const Impl> impl_;
 };
 

@@ -1,0 +1,219 @@
+// Exact derivatives: the tree is translated to a GiNaC expression (numbers as
+// exact rationals, so 0.1 stays 1/10), differentiated there, and translated
+// back to a tree that the evaluator compiles (design.md: derivatives are
+// derived symbolically, never typed by hand). GiNaC is used only here.
+#include <ginac/ginac.h>
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <sstream>
+#include <string>
+
+#include "expr/ast.hpp"
+
+namespace sphv::expr::detail {
+
+namespace {
+
+// x, y, z are real, so GiNaC simplifies conjugate(x) = x (e.g. in d|x|/dx).
+struct Symbols {
+  GiNaC::realsymbol axis[3] = {GiNaC::realsymbol("x"), GiNaC::realsymbol("y"),
+                               GiNaC::realsymbol("z")};
+};
+const Symbols& symbols() {
+  static const Symbols s;
+  return s;
+}
+
+// "12.5e-3" -> 125 / 10^4, exactly.
+GiNaC::ex exact_number(const std::string& text) {
+  std::string mantissa;
+  long exponent = 0;
+  std::size_t i = 0;
+  bool fraction = false;
+  for (; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '.') {
+      fraction = true;
+    } else if (c == 'e' || c == 'E') {
+      exponent += std::stol(text.substr(i + 1));
+      break;
+    } else {
+      mantissa += c;
+      if (fraction) --exponent;
+    }
+  }
+  const auto nz = mantissa.find_first_not_of('0');
+  mantissa = nz == std::string::npos ? "0" : mantissa.substr(nz);
+  const GiNaC::numeric m(mantissa.c_str());
+  return m * GiNaC::pow(GiNaC::numeric(10), GiNaC::numeric(exponent));
+}
+
+GiNaC::ex to_ginac(const NodePtr& n) {
+  const auto& a = n->args;
+  switch (n->op) {
+    case Op::Number:
+      return exact_number(n->text);
+    case Op::Variable:
+      return symbols().axis[n->variable];
+    case Op::Pi:
+      return GiNaC::Pi;
+    case Op::Euler:
+      return GiNaC::exp(GiNaC::ex(1));
+    case Op::Negate:
+      return -to_ginac(a[0]);
+    case Op::Add:
+      return to_ginac(a[0]) + to_ginac(a[1]);
+    case Op::Subtract:
+      return to_ginac(a[0]) - to_ginac(a[1]);
+    case Op::Multiply:
+      return to_ginac(a[0]) * to_ginac(a[1]);
+    case Op::Divide:
+      return to_ginac(a[0]) / to_ginac(a[1]);
+    case Op::Power:
+      return GiNaC::pow(to_ginac(a[0]), to_ginac(a[1]));
+    case Op::Call: {
+      const GiNaC::ex u = to_ginac(a[0]);
+      switch (n->fn) {
+        case Fn::Sin: return GiNaC::sin(u);
+        case Fn::Cos: return GiNaC::cos(u);
+        case Fn::Tan: return GiNaC::tan(u);
+        case Fn::Exp: return GiNaC::exp(u);
+        case Fn::Log: return GiNaC::log(u);
+        case Fn::Sqrt: return GiNaC::sqrt(u);
+        case Fn::Abs: return GiNaC::abs(u);
+        case Fn::Sinh: return GiNaC::sinh(u);
+        case Fn::Cosh: return GiNaC::cosh(u);
+        case Fn::Tanh: return GiNaC::tanh(u);
+        case Fn::Asin: return GiNaC::asin(u);
+        case Fn::Acos: return GiNaC::acos(u);
+        case Fn::Atan: return GiNaC::atan(u);
+      }
+    }
+  }
+  throw std::logic_error("expression tree: unknown node");
+}
+
+std::string text_of(const GiNaC::ex& e) {
+  std::ostringstream s;
+  s << e;
+  return s.str();
+}
+
+std::string shortest_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// A non-negative numeric as a tree: integers and decimals as numbers,
+// other rationals as p/q (folded by the evaluator).
+NodePtr from_numeric(const GiNaC::numeric& v) {
+  if (!v.is_real()) throw std::runtime_error("derivative is not real: " + text_of(v));
+  if (v.is_negative()) return unary(Op::Negate, from_numeric(-v));
+  if (v.is_integer()) {
+    const double d = v.to_double();
+    if (std::abs(d) < 9007199254740992.0) {  // 2^53: exactly representable
+      return number(d, std::to_string(static_cast<long long>(d)));
+    }
+    return number(d, shortest_text(d));
+  }
+  if (v.is_rational()) return binary(Op::Divide, from_numeric(v.numer()), from_numeric(v.denom()));
+  const double d = v.to_double();
+  return number(d, shortest_text(d));
+}
+
+NodePtr from_ginac(const GiNaC::ex& e);
+
+// A product's factors, split into numerator and denominator (negative powers).
+NodePtr from_mul(const GiNaC::ex& e) {
+  NodePtr num, den;
+  bool negative = false;
+  auto times = [](NodePtr acc, NodePtr f) { return acc ? binary(Op::Multiply, acc, f) : f; };
+  for (const auto& f : e) {
+    if (GiNaC::is_a<GiNaC::numeric>(f)) {
+      GiNaC::numeric c = GiNaC::ex_to<GiNaC::numeric>(f);
+      if (c.is_negative()) {
+        negative = true;
+        c = -c;
+      }
+      if (c.is_equal(GiNaC::numeric(1))) continue;
+      if (c.is_rational() && !c.is_integer()) {
+        if (!c.numer().is_equal(GiNaC::numeric(1))) num = times(num, from_numeric(c.numer()));
+        den = times(den, from_numeric(c.denom()));
+      } else {
+        num = times(num, from_numeric(c));
+      }
+      continue;
+    }
+    if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
+        GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
+      den = times(den, from_ginac(GiNaC::pow(f.op(0), -f.op(1))));
+      continue;
+    }
+    num = times(num, from_ginac(f));
+  }
+  if (!num) num = number(1.0, "1");
+  NodePtr r = den ? binary(Op::Divide, num, den) : num;
+  return negative ? unary(Op::Negate, r) : r;
+}
+
+NodePtr from_ginac(const GiNaC::ex& e) {
+  if (GiNaC::is_a<GiNaC::numeric>(e)) return from_numeric(GiNaC::ex_to<GiNaC::numeric>(e));
+  if (GiNaC::is_a<GiNaC::realsymbol>(e) || GiNaC::is_a<GiNaC::symbol>(e)) {
+    for (int k = 0; k < 3; ++k)
+      if (e.is_equal(symbols().axis[k])) return variable(k);
+    throw std::runtime_error("unknown symbol in derivative: " + text_of(e));
+  }
+  if (e.is_equal(GiNaC::Pi)) return constant(Op::Pi);
+  if (GiNaC::is_a<GiNaC::add>(e)) {
+    NodePtr acc;
+    for (const auto& t : e) {
+      NodePtr term = from_ginac(t);
+      if (!acc) acc = term;
+      else if (term->op == Op::Negate) acc = binary(Op::Subtract, acc, term->args[0]);
+      else acc = binary(Op::Add, acc, term);
+    }
+    return acc;
+  }
+  if (GiNaC::is_a<GiNaC::mul>(e)) return from_mul(e);
+  if (GiNaC::is_a<GiNaC::power>(e)) {
+    const GiNaC::ex b = e.op(0), x = e.op(1);
+    if (GiNaC::is_a<GiNaC::numeric>(x)) {
+      const GiNaC::numeric p = GiNaC::ex_to<GiNaC::numeric>(x);
+      if (p.is_negative()) return binary(Op::Divide, number(1.0, "1"), from_ginac(GiNaC::pow(b, -p)));
+      if (p.is_equal(GiNaC::numeric(1, 2))) return call(Fn::Sqrt, from_ginac(b));
+    }
+    return binary(Op::Power, from_ginac(b), from_ginac(x));
+  }
+  if (GiNaC::is_a<GiNaC::function>(e)) {
+    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+    Fn f;
+    if (e.nops() == 1 && parse_fn(name, f)) return call(f, from_ginac(e.op(0)));
+    throw std::runtime_error("derivative uses '" + name + "', which field expressions cannot express");
+  }
+  throw std::runtime_error("cannot translate GiNaC expression " + text_of(e));
+}
+
+}  // namespace
+
+NodePtr differentiate(const NodePtr& n, int axis) {
+  return from_ginac(to_ginac(n).diff(symbols().axis[axis]));
+}
+
+NodePtr divergence(const std::vector<NodePtr>& components) {
+  GiNaC::ex sum = 0;
+  for (std::size_t k = 0; k < components.size(); ++k)
+    sum += to_ginac(components[k]).diff(symbols().axis[k]);
+  return from_ginac(sum);
+}
+
+NodePtr laplacian(const NodePtr& n, int dim) {
+  const GiNaC::ex f = to_ginac(n);
+  GiNaC::ex sum = 0;
+  for (int k = 0; k < dim; ++k) sum += f.diff(symbols().axis[k], 2);
+  return from_ginac(sum);
+}
+
+}  // namespace sphv::expr::detail
