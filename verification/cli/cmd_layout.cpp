@@ -1,0 +1,115 @@
+// `sphv layout`: writes a particle file (interfaces.md) that eval and project
+// read: a square (cubic in 3D) or hexagonal lattice, optionally jittered and
+// surrounded by the thesis's boundary band (method.md §4). The band's
+// prescribed density rho0 is the summed density of an unbounded lattice, so
+// it depends on the kernel and h.
+//
+//   sphv layout --dx 0.05 --band 0.2 --kernel poly6 --h 0.2 --out P.csv
+//   sphv layout --lattice hexagonal --dx 0.05 --jitter 0.1 --seed 7 --kernel cubic --h 0.15 --out P.csv
+//   sphv layout --dx 0.1 --box "0,0,0,1,1,1" --band 0.3 --kernel wendland-c2 --h 0.3 --out P3.csv
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "cli/cli_common.hpp"
+#include "sphv/layout.hpp"
+
+namespace sphv::cli {
+namespace {
+
+struct LayoutCliOptions {
+  std::string lattice = "square", box = "0,0,1,1", kernel, out;
+  double dx = 0.0, jitter = 0.0, band = 0.0, h = 0.0, rho_ref = 1.0;
+  std::uint64_t seed = 1;
+};
+
+std::vector<double> parse_box(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    std::size_t used = 0;
+    double d = 0.0;
+    try {
+      d = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    while (used < item.size() && item[used] == ' ') ++used;
+    if (used == 0 || used != item.size() || !std::isfinite(d))
+      throw UsageError("--box: '" + item + "' is not a finite number");
+    v.push_back(d);
+  }
+  if (v.size() != 4 && v.size() != 6)
+    throw UsageError("--box needs \"x0,y0,x1,y1\" (2D) or \"x0,y0,z0,x1,y1,z1\" (3D), got " +
+                     std::to_string(v.size()) + " numbers");
+  return v;
+}
+
+template <int D>
+void make_and_write(const LayoutCliOptions& o, const std::vector<double>& b, const LayoutOptions& lo) {
+  Box<D> box;
+  for (int k = 0; k < D; ++k) {
+    box.lo[k] = b[static_cast<std::size_t>(k)];
+    box.hi[k] = b[static_cast<std::size_t>(D + k)];
+  }
+  const Kernel<D> W(kernel_from_name(o.kernel), o.h);
+  const ParticleSet<D> ps = make_layout<D>(box, lo, W);
+  write_particles<D>(o.out, ps);
+  std::cerr << "sphv layout: " << ps.count(Kind::Fluid) << " fluid and " << ps.count(Kind::Boundary)
+            << " boundary particles written to " << o.out << "\n";
+}
+
+void run(const LayoutCliOptions& o) {
+  LayoutOptions lo;
+  const auto kind = parse_lattice(o.lattice);
+  if (!kind) throw UsageError("--lattice must be square or hexagonal, got '" + o.lattice + "'");
+  lo.lattice = *kind;
+  lo.dx = o.dx;
+  lo.jitter = o.jitter;
+  lo.seed = o.seed;
+  lo.band_width = o.band;
+  lo.rho_ref = o.rho_ref;
+  const auto box = parse_box(o.box);
+  if (box.size() == 4) make_and_write<2>(o, box, lo);
+  else make_and_write<3>(o, box, lo);
+}
+
+void setup(CLI::App& parent) {
+  auto* app = parent.add_subcommand(
+      "layout",
+      "Write a particle file (interfaces.md) for eval and project: a cell-centred square\n"
+      "(cubic in 3D) or hexagonal lattice in a box, optionally jittered (fluid only) and\n"
+      "surrounded by a boundary band (method.md §4: same lattice, outward unit normals,\n"
+      "unit diagonals at corners, density rho0 of an unbounded lattice for the kernel).\n\n"
+      "Sample runs:\n"
+      "  sphv layout --dx 0.05 --band 0.2 --kernel poly6 --h 0.2 --out P.csv\n"
+      "  sphv layout --lattice hexagonal --dx 0.05 --jitter 0.1 --seed 7 --kernel cubic --h 0.15 --out P.csv\n"
+      "  sphv layout --dx 0.1 --box \"0,0,0,1,1,1\" --band 0.3 --kernel wendland-c2 --h 0.3 --out P3.csv");
+  auto o = std::make_shared<LayoutCliOptions>();
+  app->add_option("--lattice", o->lattice, "square (cubic in 3D) or hexagonal (2D)")
+      ->check(CLI::IsMember({"square", "hexagonal"}))
+      ->capture_default_str();
+  app->add_option("--dx", o->dx, "lattice spacing; each box side must be a whole number of dx")
+      ->required()
+      ->check(positive_finite_validator());
+  app->add_option("--jitter", o->jitter, "uniform jitter amplitude per coordinate, in units of dx, in [0, 0.5)")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
+  app->add_option("--seed", o->seed, "seed of the jitter")->capture_default_str();
+  app->add_option("--band", o->band, "width of the boundary band outside the box (0: none); use >= h")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--box", o->box, "\"x0,y0,x1,y1\" or \"x0,y0,z0,x1,y1,z1\" (3D)")->capture_default_str();
+  add_kernel_option(*app, o->kernel)->required();
+  add_h_option(*app, o->h)->required();
+  app->add_option("--rho-ref", o->rho_ref, "reference density: mass = rho_ref * cell volume")
+      ->check(positive_finite_validator())
+      ->capture_default_str();
+  app->add_option("--out", o->out, "particle CSV to write (atomically)")->required();
+  app->callback([o] { run(*o); });
+}
+
+const Registration reg{"layout", setup};
+
+}  // namespace
+}  // namespace sphv::cli
