@@ -1,0 +1,24 @@
+# The report generator's tests (reports/generate.py, Python with Debian's numpy
+# and matplotlib, run by /usr/bin/python3 as design.md says). Each test file is
+# one ctest test; they build their own synthetic inputs in temporary
+# directories and never touch the committed reports.
+if(NOT SPHV_BUILD_TESTS)
+  return()
+endif()
+set(SPHV_REPORTS_PYTHON "/usr/bin/python3" CACHE FILEPATH
+  "Python with numpy and matplotlib for reports/generate.py (Debian's)")
+if(NOT EXISTS "${SPHV_REPORTS_PYTHON}")
+  message(STATUS "reports: ${SPHV_REPORTS_PYTHON} not found; report tests not registered")
+  return()
+endif()
+set(_tests "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+foreach(t IN ITEMS convergence_fit thesis_claims generate)
+  add_test(NAME reports.${t} COMMAND "${SPHV_REPORTS_PYTHON}" -B -m unittest -v test_${t}
+    WORKING_DIRECTORY "${_tests}")
+  set_tests_properties(reports.${t} PROPERTIES LABELS "unit;reports" TIMEOUT 300)
+endforeach()
+# Headless Chromium is optional: the test exits 77 (skipped) without it.
+add_test(NAME reports.dashboard_chromium
+  COMMAND "${SPHV_REPORTS_PYTHON}" -B "${_tests}/test_dashboard_chromium.py" -v
+  WORKING_DIRECTORY "${_tests}")
+set_tests_properties(reports.dashboard_chromium PROPERTIES LABELS "reports" SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -1,0 +1,164 @@
+"""Reads Google Benchmark JSON runs (`--benchmark_format=json`) kept under
+reports/benchmarks/: a `context` object and a `benchmarks` list.
+
+Names are `Stage/Variant/N` (issue 5); Google Benchmark may append options
+(`/real_time`, `/min_time:0.5`, `/threads:2`), which are dropped. Aggregate
+and complexity entries (`aggregate_name`, run_type "aggregate", `_BigO`,
+`_RMS`; design.md) are skipped; repetitions of one benchmark are reduced to
+their median. A file is one run; its date is `context.date`.
+"""
+import glob
+import json
+import math
+import os
+import re
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+
+from .errors import InputError
+
+TIME_UNIT_SECONDS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+STANDARD_KEYS = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads",
+                 "iterations", "real_time", "cpu_time", "time_unit", "family_index",
+                 "per_family_instance_index", "aggregate_name", "aggregate_unit", "label",
+                 "error_occurred", "error_message", "big_o", "rms", "complexity_n"}
+OPTION_TOKEN = re.compile(r"^(real_time|process_time|manual_time|\w+:.*)$")
+STREAM_NAME = re.compile(r"stream|triad", re.IGNORECASE)
+PEER_NAME = re.compile(r"nanoflann|kd-?tree|brute|simplicialldlt|sparselu|eigen", re.IGNORECASE)
+BANDWIDTH_COUNTER = re.compile(r"gb/s|gb_per_s|gbps|bandwidth", re.IGNORECASE)
+
+
+@dataclass
+class Measurement:
+    name: str             # Stage/Variant/N as given (options stripped)
+    stage: str
+    variant: str
+    n: int                # None when the name has no trailing size
+    seconds: float        # median real time per iteration over repetitions
+    counters: dict = field(default_factory=dict)
+    repetitions: int = 1
+
+    def gbps(self):
+        """Achieved bandwidth in GB/s, from a GB/s counter or bytes_per_second; None if neither."""
+        for k, v in self.counters.items():
+            if BANDWIDTH_COUNTER.search(k):
+                return v
+        if "bytes_per_second" in self.counters:
+            return self.counters["bytes_per_second"] / 1e9
+        return None
+
+
+@dataclass
+class Run:
+    path: str
+    date: datetime
+    date_text: str
+    context: dict
+    measurements: dict          # name -> Measurement
+    errors: list                # (name, message) of benchmarks that reported an error
+
+    def stream_gbps(self):
+        """The best STREAM-triad bandwidth measured in this run, GB/s (None if absent)."""
+        values = [m.gbps() for m in self.measurements.values() if STREAM_NAME.search(m.name)]
+        values = [v for v in values if v is not None and v > 0]
+        return max(values) if values else None
+
+
+def split_name(name):
+    """(stage, variant, N) of `Stage/Variant/N[/options]`; N None when the last token is not a size."""
+    tokens = [t for t in name.split("/") if t and not OPTION_TOKEN.match(t)]
+    if not tokens:
+        return name, "", None
+    n = None
+    if len(tokens) >= 2 and re.fullmatch(r"\d+", tokens[-1]):
+        n = int(tokens.pop())
+    stage = tokens[0]
+    variant = "/".join(tokens[1:]) or "default"
+    return stage, variant, n
+
+
+def is_aggregate(entry):
+    name = str(entry.get("name", ""))
+    return (entry.get("run_type") == "aggregate" or "aggregate_name" in entry
+            or name.endswith("_BigO") or name.endswith("_RMS"))
+
+
+def parse_date(text, path):
+    if not isinstance(text, str) or not text:
+        raise InputError(f"{path}: context.date is missing (Google Benchmark writes it)")
+    for candidate in (text, text.replace(" ", "T", 1)):
+        try:
+            d = datetime.fromisoformat(candidate)
+            return d if d.tzinfo else d.replace(tzinfo=timezone.utc)
+        except ValueError:
+            continue
+    for fmt in ("%m/%d/%y %H:%M:%S", "%Y-%m-%d %H:%M:%S"):
+        try:
+            return datetime.strptime(text, fmt).replace(tzinfo=timezone.utc)
+        except ValueError:
+            continue
+    raise InputError(f"{path}: context.date {text!r} is not a date")
+
+
+def _median(values):
+    values = sorted(values)
+    mid = len(values) // 2
+    return values[mid] if len(values) % 2 else 0.5 * (values[mid - 1] + values[mid])
+
+
+def load_run(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = json.load(f)
+    except json.JSONDecodeError as e:
+        raise InputError(f"{path}: not valid JSON: {e}") from None
+    if not isinstance(doc, dict) or not isinstance(doc.get("context"), dict) \
+            or not isinstance(doc.get("benchmarks"), list):
+        raise InputError(f"{path}: not Google Benchmark JSON (needs 'context' and 'benchmarks')")
+    context = doc["context"]
+    date = parse_date(context.get("date"), path)
+    samples, errors = {}, []
+    for i, entry in enumerate(doc["benchmarks"]):
+        if not isinstance(entry, dict) or "name" not in entry:
+            raise InputError(f"{path}: benchmarks[{i}] has no name")
+        if is_aggregate(entry):
+            continue
+        name = entry.get("run_name", entry["name"])
+        if entry.get("error_occurred"):
+            errors.append((name, str(entry.get("error_message", "error"))))
+            continue
+        unit = entry.get("time_unit", "ns")
+        if unit not in TIME_UNIT_SECONDS:
+            raise InputError(f"{path}: benchmark {name!r}: unknown time_unit {unit!r}")
+        real = entry.get("real_time")
+        if not isinstance(real, (int, float)) or not math.isfinite(real) or real < 0:
+            raise InputError(f"{path}: benchmark {name!r}: real_time missing or not a number")
+        counters = {k: float(v) for k, v in entry.items()
+                    if k not in STANDARD_KEYS and isinstance(v, (int, float)) and not isinstance(v, bool)}
+        samples.setdefault(name, []).append((real * TIME_UNIT_SECONDS[unit], counters))
+    measurements = {}
+    for name, reps in samples.items():
+        stage, variant, n = split_name(name)
+        counters = {k: _median([c[k] for _, c in reps if k in c]) for k in reps[0][1]}
+        clean = "/".join(x for x in (stage, variant, str(n) if n is not None else None) if x)
+        measurements[clean] = Measurement(clean, stage, variant, n, _median([t for t, _ in reps]),
+                                          counters, len(reps))
+    return Run(path, date, str(context.get("date")), context, measurements, errors)
+
+
+def load_runs(directory):
+    """Every run in the directory, oldest first; InputError when there is none or one is malformed."""
+    if not os.path.isdir(directory):
+        raise InputError(f"benchmark directory {directory!r} does not exist (run benchmarks/run.sh)")
+    paths = sorted(glob.glob(os.path.join(directory, "*.json")))
+    if not paths:
+        raise InputError(f"{directory}: no benchmark JSON files (run benchmarks/run.sh)")
+    runs = [load_run(p) for p in paths]
+    if not any(r.measurements for r in runs):
+        raise InputError(f"{directory}: the JSON files hold no benchmark measurements")
+    runs.sort(key=lambda r: (r.date, r.path))
+    return runs
+
+
+def is_peer(variant):
+    return bool(PEER_NAME.search(variant))

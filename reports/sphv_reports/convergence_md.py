@@ -1,0 +1,228 @@
+"""Writes reports/convergence.md from the results table: thesis claims, per-operator
+figures and order tables, the projection, the thesis case's velocity field, a
+usage guide, and every series in an appendix. Every number is computed here
+from the table; the prose around it is fixed.
+"""
+import math
+import os
+
+from . import convergence_plots, thesis_claims, usage_guide, velocity_field
+from .convergence_fit import EXACT_ERROR, fit_series, median
+
+OPERATOR_ORDER = ("gradient", "laplacian", "divergence", "projection")
+STATUS_MARK = {"PASS": "✅ PASS", "FAIL": "❌ FAIL", "NOT EVALUATED": "⚪ NOT EVALUATED"}
+
+
+def _operators(series):
+    present = {s.operator for s in series}
+    return [o for o in OPERATOR_ORDER if o in present] + sorted(present - set(OPERATOR_ORDER))
+
+
+def _cell(slopes):
+    if not slopes:
+        return "—"
+    if len(slopes) == 1:
+        return f"{slopes[0]:.2f}"
+    return f"{median(slopes):.2f} [{min(slopes):.2f}, {max(slopes):.2f}] ({len(slopes)})"
+
+
+def order_table(series, column, variable="dx"):
+    """Markdown table: formula × values of `column`, cells = median least-squares order."""
+    order = {"path": convergence_plots.PATH_ORDER}.get(column, ())
+    values = sorted({str(getattr(s, column)) for s in series},
+                    key=lambda v: (order.index(v) if v in order else len(order), v))
+    formulas = sorted({s.formula for s in series})
+    lines = ["| formula | " + " | ".join(f"{column} = {v}" for v in values) + " |",
+             "|---|" + "---|" * len(values)]
+    for f in formulas:
+        cells = []
+        for v in values:
+            fits = [fit_series(s, variable) for s in series if s.formula == f and str(getattr(s, column)) == v]
+            slopes = [x.slope for x in fits if x.status == "fit"]
+            exact = sum(1 for x in fits if x.status == "exact")
+            text = _cell(slopes)
+            if exact:
+                text = (text + f" + {exact} exact") if slopes else f"exact ({exact})"
+            cells.append(text)
+        lines.append(f"| {f} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def _claims_section(rows):
+    claims = thesis_claims.evaluate(rows)
+    out = ["## The thesis's claims, checked against the table", "",
+           "Each claim of method.md §3 is tested on every comparable set of rows (same case, "
+           "kernel, layout, path, level, region and norm; only the formula — or the constant — differs). "
+           f"Ties are errors within {thesis_claims.TIE_RELATIVE:g} relative of each other (round-off), "
+           "and count against a claim of strict ordering.", "",
+           "| claim | source | result | evidence | worst counter-example |", "|---|---|---|---|---|"]
+    for c in claims:
+        out.append(f"| {c.statement} | {c.source} | {STATUS_MARK[c.status]} | {c.evidence} | "
+                   f"{c.worst or '—'} |")
+    breakdown = [c for c in claims if c.by_layout and c.status == "FAIL"]
+    if breakdown:
+        out += ["", "Where a claim fails, by layout (holds / ties / violated):", "",
+                "| claim | " + " | ".join(sorted({l for c in breakdown for l in c.by_layout})) + " |",
+                "|---|" + "---|" * len({l for c in breakdown for l in c.by_layout})]
+        layouts = sorted({l for c in breakdown for l in c.by_layout})
+        for c in breakdown:
+            cells = ["/".join(str(n) for n in c.by_layout[l]) if l in c.by_layout else "—" for l in layouts]
+            out.append(f"| {c.statement} | " + " | ".join(cells) + " |")
+    passed = sum(c.status == "PASS" for c in claims)
+    failed = sum(c.status == "FAIL" for c in claims)
+    out += ["", f"Summary: {passed} passed, {failed} failed, "
+                f"{len(claims) - passed - failed} not evaluable from this table.", ""]
+    return out, claims
+
+
+def _operator_section(op, series, stage, out_dir):
+    mine = [s for s in series if s.operator == op]
+    chosen = usage_guide._preferred(mine)
+    region, norm = (chosen[0].region, chosen[0].norm) if chosen else ("", "")
+    out = [f"## Operator: {op}", ""]
+    for variable in ("dx", "h"):
+        name = f"conv-{op}-{variable}.png"
+        final = os.path.join(out_dir, "figures", name)
+        tmp = stage.temp_path_for(final)
+        caption, drawn = convergence_plots.convergence_figure(series, op, variable, tmp)
+        if not drawn:
+            stage.drop(tmp)
+        else:
+            out += [f"![{op}: error against {variable}](figures/{name})", "",
+                    f"*Error against {variable}, one line per formula, reference slopes dotted (1) and "
+                    f"dashed (2); {caption}.*", ""]
+    out += [f"### Observed orders ({op}, {region} {norm})", "",
+            "Least-squares slope of log(error) against log(dx) over each series' levels (positive = "
+            "converging); cells give the median [min, max] (number of series) over all other "
+            f"columns. \"exact\" = every level at round-off (≤ {EXACT_ERROR:g}).", "",
+            "By refinement path:", ""]
+    out += order_table(chosen, "path") + [""]
+    out += ["By refinement path, against h (fixed-h paths have no slope against h):", ""]
+    out += order_table([s for s in chosen if s.path != "fixed-h"], "path", "h") + [""]
+    out += ["By layout:", ""] + order_table(chosen, "layout") + [""]
+    out += ["By kernel:", ""] + order_table(chosen, "kernel") + [""]
+    undefined = sorted({(s.formula, s.kernel) for s in mine if fit_series(s).status == "undefined"})
+    if undefined:
+        out += ["Undefined (NaN errors in the table — the formula gives no number for the kernel): "
+                + ", ".join(f"`{f}` with `{k}`" for f, k in undefined) + ".", ""]
+    return out
+
+
+def _projection_numbers(series):
+    mine = [s for s in series if s.operator == "projection"]
+    if not mine:
+        return ["## The projection", "", "The table has no `projection` rows.", ""]
+    out = ["## The projection", "",
+           "Every projection series of the table: the quantity (`field`), the Laplacian (`formula`), "
+           "the error at the coarsest and finest level and the least-squares order against dx.", "",
+           "| case | field | formula | kernel | layout | path | region | norm | levels | "
+           "coarsest error | finest error | order (dx) |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for s in mine:
+        fit = fit_series(s, "dx")
+        out.append(f"| {s.case} | {s.field} | {s.formula} | {s.kernel} | {s.layout} | {s.path} | "
+                   f"{s.region} | {s.norm} | {len(s.levels)} | {s.levels[0]['error']:.3g} | "
+                   f"{s.levels[-1]['error']:.3g} | {fit.text()} |")
+    pairs = _before_after(mine)
+    if pairs:
+        out += ["", "Divergence before and after the projection (same case, level, region and norm):", "",
+                "| case | kernel | layout | level | region | norm | before | after | after / before |",
+                "|---|---|---|---|---|---|---|---|---|"]
+        for b, a in pairs:
+            ratio = a["error"] / b["error"] if b["error"] > 0 else math.nan
+            out.append(f"| {b['case']} | {b['kernel']} | {b['layout']} | {b['level']} | {b['region']} | "
+                       f"{b['norm']} | {b['error']:.3g} | {a['error']:.3g} | {ratio:.3g} |")
+    return out + [""]
+
+
+def _before_after(series):
+    """(before row, after row) pairs: rows whose field (or case) says div_before / div_after."""
+    def tag(row):
+        text = f"{row['field']} {row['case']}"
+        if "before" in text:
+            return "before"
+        if "after" in text:
+            return "after"
+        return None
+    index = {}
+    for s in series:
+        for r in s.levels:
+            t = tag(r)
+            if t:
+                key = (r["case"].replace("before", "*").replace("after", "*"),
+                       r["field"].replace("before", "*").replace("after", "*"),
+                       r["formula"], r["kernel"], r["layout"], r["jitter"], r["path"], r["level"],
+                       r["region"], r["norm"])
+                index.setdefault(key, {})[t] = r
+    return [(d["before"], d["after"]) for _, d in sorted(index.items(), key=lambda kv: str(kv[0]))
+            if "before" in d and "after" in d]
+
+
+def _velocity_section(path, stage, out_dir):
+    out = ["## The thesis's case: velocity field before and after", ""]
+    if path is None:
+        return out + ["No velocity-field CSV was found, so there are no quiver plots "
+                      "(pass `--velocity-field CSV`).", ""]
+    data = velocity_field.load(path)
+    quiver = os.path.join(out_dir, "figures", "velocity-thesis-case.png")
+    velocity_field.quiver_figure(data, stage.temp_path_for(quiver))
+    out += [f"From `{os.path.basename(path)}` ({sum(data['fluid'])} fluid particles, "
+            f"{len(data['x']) - sum(data['fluid'])} boundary particles).", "",
+            "![velocity before and after](figures/velocity-thesis-case.png)", ""]
+    divergence = os.path.join(out_dir, "figures", "divergence-thesis-case.png")
+    tmp = stage.temp_path_for(divergence)
+    if velocity_field.divergence_figure(data, tmp):
+        numbers = velocity_field.summary(data)
+        out += ["![divergence before and after](figures/divergence-thesis-case.png)", "",
+                "| over fluid particles | max \\|∇·\\| | rms ∇· |", "|---|---|---|"]
+        for key, label in (("div_before", "before (w)"), ("div_after", "after (v)")):
+            if key in numbers:
+                out.append(f"| {label} | {numbers[key][0]:.3g} | {numbers[key][1]:.3g} |")
+        if "div_before" in numbers and "div_after" in numbers and numbers["div_before"][1] > 0:
+            out += ["", f"The rms divergence falls by a factor "
+                        f"{numbers['div_before'][1] / max(numbers['div_after'][1], 1e-300):.3g}."]
+        out.append("")
+    else:
+        stage.drop(tmp)
+    return out
+
+
+def _appendix(series):
+    out = ["## Appendix: every series", "", "<details><summary>All series with their least-squares "
+           "orders against dx and h (click to open)</summary>", "",
+           "| operator | formula | kernel | field | layout | jitter | path | h/dx | region | norm | levels "
+           "| finest error | order (dx) | order (h) |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for s in series:
+        fd, fh = fit_series(s, "dx"), fit_series(s, "h")
+        ratio = f"{s.ratio:g}" if s.ratio is not None else "varies"
+        out.append(f"| {s.operator} | {s.formula} | {s.kernel} | {s.field} | {s.layout} | {s.jitter:g} | "
+                   f"{s.path} | {ratio} | {s.region} | {s.norm} | {len(s.levels)} | "
+                   f"{s.levels[-1]['error']:.3g} | {fd.text()} | {fh.text()} |")
+    return out + ["", "</details>", ""]
+
+
+def write(stage, out_dir, source_path, rows, series, velocity_csv, command):
+    """Renders every figure into the stage and the Markdown text; returns the claims."""
+    claims_md, claims = _claims_section(rows)
+    studies = sorted({r["study"] for r in rows})
+    body = ["# sphv convergence report", "",
+            f"Generated by `{command}` from `{source_path}` "
+            f"({len(rows)} rows, {len(series)} series, study {', '.join(studies)}). "
+            "Do not edit: regenerate.", "",
+            "Contents: [claims](#the-thesiss-claims-checked-against-the-table) · "
+            + " · ".join(f"[{op}](#operator-{op})" for op in _operators(series))
+            + " · [projection](#the-projection) · [velocity field](#the-thesiss-case-velocity-field-"
+              "before-and-after) · [guide](#which-formula-and-kernel-to-use-when) · "
+              "[all series](#appendix-every-series)", ""]
+    body += claims_md
+    for op in _operators(series):
+        body += _operator_section(op, series, stage, out_dir)
+    body += _projection_numbers(series)
+    body += _velocity_section(velocity_csv, stage, out_dir)
+    body += ["## Which formula and kernel to use when", "",
+             "Generated from the table (not hand-written): for each operator and layout, the formula "
+             "with the smallest finest-level error among comparable cases, then the best kernel for it.", ""]
+    body += usage_guide.guide_lines(series) or ["- The table has too few comparable cases to rank."]
+    body += [""] + _appendix(series)
+    stage.write_text(os.path.join(out_dir, "convergence.md"), "\n".join(body))
+    return claims

@@ -1,0 +1,110 @@
+"""Which formula and kernel to use when, ranked from the numbers in the table.
+
+Rankings compare like with like: rows at each series' finest level that agree
+on every column but the one ranked (formula, or kernel). In each such group the
+row with the smallest error wins; a candidate's score is its number of wins and
+the geometric mean of its error relative to the group's best. Nothing here is a
+hand-written opinion: every sentence is generated from these counts.
+"""
+import math
+
+from .convergence_fit import fit_series, median
+from .thesis_claims import _case_without
+
+# Preferred region and norm for rankings: the interior (full support) l2 error
+# measures the formula, not the truncation at an edge without boundary band.
+PREFERRED_REGION = "interior"
+PREFERRED_NORM = "l2"
+# An observed order below this over a whole refinement is a plateau or a
+# divergence, not convergence (a first-order method shows ~1).
+NON_CONVERGING_ORDER = 0.25
+RANK_COLUMNS = ("study", "operator", "formula", "kernel", "field", "layout", "jitter", "path",
+                "region", "norm", "h_over_dx")
+
+
+def _preferred(series):
+    """The series in the preferred region and norm (falling back to what exists)."""
+    for region, norm in ((PREFERRED_REGION, PREFERRED_NORM), (None, PREFERRED_NORM), (None, None)):
+        chosen = [s for s in series if (region is None or s.region == region)
+                  and (norm is None or s.norm == norm)]
+        if chosen:
+            return chosen
+    return []
+
+
+def _finest_rows(series):
+    return [s.levels[-1] for s in series if s.levels and math.isfinite(s.levels[-1]["error"])]
+
+
+def rank(rows, by):
+    """{candidate: (wins, comparisons, geometric-mean error ratio to the best)} over comparable groups."""
+    groups = {}
+    for r in rows:
+        case = _case_without(r["case"], r[by]) if by in ("formula", "kernel") else r["case"]
+        key = (case,) + tuple(r[c] for c in RANK_COLUMNS if c != by)
+        groups.setdefault(key, []).append(r)
+    wins, seen, log_ratio = {}, {}, {}
+    for members in groups.values():
+        if len({m[by] for m in members}) < 2:
+            continue
+        best = min(m["error"] for m in members)
+        floor = max(best, 1e-300)
+        winner = min(members, key=lambda m: m["error"])[by]
+        wins[winner] = wins.get(winner, 0) + 1
+        for m in members:
+            seen[m[by]] = seen.get(m[by], 0) + 1
+            log_ratio.setdefault(m[by], []).append(math.log(max(m["error"], 1e-300) / floor))
+    return {c: (wins.get(c, 0), seen[c], math.exp(sum(v) / len(v))) for c, v in log_ratio.items()}
+
+
+def _ranking_text(ranking, noun):
+    ordered = sorted(ranking.items(), key=lambda kv: (-kv[1][0], kv[1][2]))
+    best, (w, n, _) = ordered[0]
+    others = ", ".join(f"`{c}` {g:.3g}×" for c, (_, _, g) in ordered[1:])
+    return (f"`{best}` has the smallest error in {w} of {n} comparable cases"
+            + (f" (geometric-mean error relative to the best {noun}: {others})" if others else "")), best
+
+
+def guide_lines(series):
+    """Markdown bullet lines, one per operator and layout, plus the non-converging combinations."""
+    lines = []
+    chosen = _preferred(series)
+    operators = sorted({s.operator for s in chosen})
+    for op in operators:
+        op_series = [s for s in chosen if s.operator == op]
+        for layout in sorted({s.layout for s in op_series}):
+            subset = [s for s in op_series if s.layout == layout]
+            rows = _finest_rows(subset)
+            formulas = rank(rows, "formula")
+            if len(formulas) < 2:
+                continue
+            text, best_formula = _ranking_text(formulas, "formula")
+            orders = {}
+            for s in subset:
+                fit = fit_series(s, "dx")
+                if fit.status == "fit":
+                    orders.setdefault(s.formula, []).append(fit.slope)
+            order_text = ", ".join(f"{f} {median(v):.2f}" for f, v in sorted(orders.items()))
+            kernel_rows = [r for r in rows if r["formula"] == best_formula]
+            kernels = rank(kernel_rows, "kernel")
+            kernel_text = ""
+            if len(kernels) >= 2:
+                ktext, _ = _ranking_text(kernels, "kernel")
+                kernel_text = f" With `{best_formula}`, kernel: {ktext}."
+            lines.append(f"- **{op}, {layout}** (finest level, {chosen[0].region} {chosen[0].norm}): "
+                         f"formula {text}.{kernel_text}"
+                         + (f" Median observed order against dx: {order_text}." if order_text else ""))
+    bad = {}
+    for s in chosen:
+        fit = fit_series(s, "dx")
+        if fit.status == "fit" and fit.slope < NON_CONVERGING_ORDER:
+            bad.setdefault((s.operator, s.formula, s.layout, s.path), []).append(fit.slope)
+    if bad:
+        lines.append(f"- **Does not converge** (least-squares order against dx below "
+                     f"{NON_CONVERGING_ORDER}, i.e. a plateau or growth), by operator, formula, layout, "
+                     f"path — number of series and their median order:")
+        for (op, f, layout, path), slopes in sorted(bad.items()):
+            total = sum(1 for s in chosen if (s.operator, s.formula, s.layout, s.path) == (op, f, layout, path))
+            lines.append(f"  - {op} `{f}` on {layout}, {path}: {len(slopes)} of {total} series, "
+                         f"median order {median(slopes):.2f}")
+    return lines

@@ -1,0 +1,141 @@
+"""The thesis case's velocity field before and after the projection (the paper's
+Fig. 4-5), as quiver plots, and its divergence before and after as maps.
+
+Input: a per-particle CSV with positions `x, y`, the velocity before the
+projection (`w_x, w_y`, or `u, v`), after it (`v_x, v_y`), and optionally
+`kind` (fluid/boundary or 0/1), `div_before`, `div_after`. Lines starting
+with `#` are comments.
+"""
+import csv
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from .errors import InputError  # noqa: E402
+
+BEFORE_COLUMNS = (("w_x", "w_y"), ("u", "v"), ("u_before", "v_before"), ("before_x", "before_y"))
+AFTER_COLUMNS = (("v_x", "v_y"), ("u_after", "v_after"), ("after_x", "after_y"))
+FIG_DPI = 110
+FONT_SIZE = 11
+
+
+def _pair(header, candidates):
+    for a, b in candidates:
+        if a in header and b in header:
+            return a, b
+    return None
+
+
+def load(path):
+    """{'x','y','before','after','fluid', optional 'div_before','div_after'} lists; InputError if malformed."""
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            lines = [l for l in f if not l.lstrip().startswith("#")]
+    except OSError as e:
+        raise InputError(f"{path}: cannot read velocity field: {e.strerror}") from None
+    reader = csv.DictReader(lines)
+    header = reader.fieldnames or []
+    before, after = _pair(header, BEFORE_COLUMNS), _pair(header, AFTER_COLUMNS)
+    if "x" not in header or "y" not in header or before is None or after is None:
+        raise InputError(f"{path}: a velocity-field CSV needs x, y, the velocity before "
+                         f"(w_x, w_y or u, v) and after (v_x, v_y); header is {header}")
+    data = {"x": [], "y": [], "before": [], "after": [], "fluid": [], "div_before": [], "div_after": []}
+    for line, raw in enumerate(reader, start=2):
+        try:
+            vals = {c: float(raw[c]) for c in ("x", "y") + before + after}
+        except (TypeError, ValueError):
+            raise InputError(f"{path}: row {line}: a position or velocity is not a number") from None
+        if not all(math.isfinite(v) for v in vals.values()):
+            raise InputError(f"{path}: row {line}: a position or velocity is not finite")
+        data["x"].append(vals["x"])
+        data["y"].append(vals["y"])
+        data["before"].append((vals[before[0]], vals[before[1]]))
+        data["after"].append((vals[after[0]], vals[after[1]]))
+        kind = (raw.get("kind") or "fluid").strip()
+        data["fluid"].append(kind in ("fluid", "0"))
+        for c in ("div_before", "div_after"):
+            if c in header:
+                try:
+                    data[c].append(float(raw[c]))
+                except (TypeError, ValueError):
+                    raise InputError(f"{path}: row {line}: '{c}' is not a number") from None
+    if not data["x"]:
+        raise InputError(f"{path}: no particles")
+    return data
+
+
+def _quiver(ax, data, which, title, scale):
+    fx = [x for x, f in zip(data["x"], data["fluid"]) if f]
+    fy = [y for y, f in zip(data["y"], data["fluid"]) if f]
+    vel = [v for v, f in zip(data[which], data["fluid"]) if f]
+    bx = [x for x, f in zip(data["x"], data["fluid"]) if not f]
+    by = [y for y, f in zip(data["y"], data["fluid"]) if not f]
+    if bx:
+        ax.scatter(bx, by, s=6, color="0.7", label="boundary particles")
+    ax.scatter(fx, fy, s=4, color="0.2", label="fluid particles")
+    speeds = [math.hypot(*v) for v in vel]
+    q = ax.quiver(fx, fy, [v[0] for v in vel], [v[1] for v in vel], speeds, cmap="viridis",
+                  angles="xy", scale_units="xy", scale=scale, width=0.004)
+    ax.set_aspect("equal")
+    ax.set_title(title, fontsize=FONT_SIZE + 1)
+    ax.set_xlabel("x (length units)")
+    ax.set_ylabel("y (length units)")
+    return q
+
+
+def quiver_figure(data, path_png):
+    """Before/after quiver plots side by side, arrows scaled alike so they compare."""
+    plt.rcParams.update({"font.size": FONT_SIZE})
+    fig, axes = plt.subplots(1, 2, figsize=(13, 6.2))
+    vmax = max(max(math.hypot(*v) for v in data["before"]), max(math.hypot(*v) for v in data["after"]))
+    xs = data["x"]
+    spacing = (max(xs) - min(xs)) / max(1.0, math.sqrt(len(xs)) - 1)
+    # One arrow of the largest speed spans about two particle spacings.
+    scale = vmax / (2.0 * spacing) if vmax > 0 and spacing > 0 else 1.0
+    _quiver(axes[0], data, "before", "before projection: w (input)", scale)
+    q = _quiver(axes[1], data, "after", "after projection: v = w − ∇q", scale)
+    q.set_clim(0, vmax)
+    cbar = fig.colorbar(q, ax=list(axes), shrink=0.85)
+    cbar.set_label("speed |velocity| (length units / time unit)")
+    axes[0].legend(loc="upper left", fontsize=FONT_SIZE - 1)
+    fig.suptitle("The thesis's case (paper Fig. 4–5): velocity field before and after the projection",
+                 fontsize=FONT_SIZE + 2)
+    fig.savefig(path_png, dpi=FIG_DPI, format="png")
+    plt.close(fig)
+
+
+def divergence_figure(data, path_png):
+    """Divergence before and after on a shared symmetric colour scale; False when not in the CSV."""
+    if len(data["div_before"]) != len(data["x"]) or len(data["div_after"]) != len(data["x"]):
+        return False
+    plt.rcParams.update({"font.size": FONT_SIZE})
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5.8))
+    vmax = max(abs(v) for v in data["div_before"] + data["div_after"]) or 1.0
+    for ax, key, title in ((axes[0], "div_before", "difference divergence before"),
+                           (axes[1], "div_after", "difference divergence after")):
+        sc = ax.scatter(data["x"], data["y"], c=data[key], cmap="RdBu_r", vmin=-vmax, vmax=vmax, s=22)
+        peak = max(abs(v) for v, f in zip(data[key], data["fluid"]) if f)
+        ax.set_title(f"{title} (max |·| on fluid {peak:.3g})", fontsize=FONT_SIZE + 1)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (length units)")
+        ax.set_ylabel("y (length units)")
+    cbar = fig.colorbar(sc, ax=list(axes), shrink=0.85)
+    cbar.set_label("∇·velocity (1 / time unit)")
+    fig.savefig(path_png, dpi=FIG_DPI, format="png")
+    plt.close(fig)
+    return True
+
+
+def summary(data):
+    """Numbers for the report: max and rms divergence before/after over fluid particles."""
+    out = {}
+    for key in ("div_before", "div_after"):
+        vals = [v for v, f in zip(data[key], data["fluid"]) if f]
+        if vals:
+            out[key] = (max(abs(v) for v in vals), math.sqrt(sum(v * v for v in vals) / len(vals)))
+    out["n_fluid"] = sum(data["fluid"])
+    out["n_total"] = len(data["x"])
+    return out

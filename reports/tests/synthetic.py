@@ -1,0 +1,201 @@
+"""Synthetic inputs for the generator's tests, built from known power laws so the
+tests can check the computed orders mathematically. Written to temporary
+directories by the tests only; never committed as results.
+
+Errors are error = A · dx^p · exp(eps_l), where eps is a fixed level pattern made
+orthogonal to (1, log dx): the least-squares slope of log(error) on log(dx) is
+then exactly p (while the pairwise orders are not), which tests the fit, not
+just the end points.
+"""
+import csv
+import json
+import math
+import os
+
+import numpy as np
+
+from_dx = [0.1, 0.071, 0.05, 0.036, 0.025]      # deliberately not a ratio of exactly 2
+H_FIXED = 0.2
+RATIO = 2.0
+NOISE_PATTERN = [0.3, -0.2, 0.25, -0.1, 0.05]   # made orthogonal to (1, log dx) below
+
+BASE_ORDER = {("gradient", "basic"): 1.0, ("gradient", "difference"): 2.0,
+              ("gradient", "symmetric"): 0.5, ("gradient", "corrected"): 2.5,
+              ("laplacian", "basic"): 0.5, ("laplacian", "difference"): 2.0,
+              ("laplacian", "brookshaw"): 1.5}
+PATH_OFFSET = {"fixed-ratio": 0.0, "fixed-h": -0.3, "h-sqrt-dx": 0.2}
+LAYOUT_OFFSET = {("lattice", 0.0): 0.0, ("jittered", 0.1): -0.4}
+KERNEL_OFFSET = {"poly6": 0.0, "wendland-c2": 0.1}
+# Amplitudes: the thesis's orderings (DGAF < BGAF < SGAF; difference Laplacian < BLAF)
+# hold at every dx < 1 because the smaller amplitude goes with the larger power.
+AMPLITUDE = {("gradient", "basic"): 1e-2, ("gradient", "difference"): 1e-3,
+             ("gradient", "symmetric"): 3e-2, ("gradient", "corrected"): 1e-4,
+             ("laplacian", "basic"): 1.0, ("laplacian", "difference"): 1e-2,
+             ("laplacian", "brookshaw"): 5e-2}
+GRADIENT_FIELDS = ("trig", "constant C=1", "constant C=10", "linear", "quadratic-abc")
+LAPLACIAN_FIELDS = ("trig", "quadratic")
+# formulas exact for f = C (error at round-off)
+EXACT_ON_CONSTANTS = ("difference", "corrected")
+ROUNDOFF = 1e-16
+
+
+def orthogonal_noise():
+    lx = np.log(np.array(from_dx))
+    basis = np.vstack([np.ones_like(lx), lx]).T
+    eps = np.array(NOISE_PATTERN)
+    coef, *_ = np.linalg.lstsq(basis, eps, rcond=None)
+    return eps - basis @ coef
+
+
+def h_of(path, dx):
+    if path == "fixed-ratio":
+        return RATIO * dx
+    if path == "fixed-h":
+        return H_FIXED
+    return H_FIXED * math.sqrt(dx / from_dx[0])        # h-sqrt-dx
+
+
+def expected_order(operator, formula, path, layout, jitter, kernel):
+    """p of error ~ dx^p for a synthetic series."""
+    return (BASE_ORDER[(operator, formula)] + PATH_OFFSET[path] + LAYOUT_OFFSET[(layout, jitter)]
+            + KERNEL_OFFSET[kernel])
+
+
+def expected_order_vs_h(operator, formula, path, layout, jitter, kernel):
+    """p_h of error ~ h^p_h: dx ∝ h on fixed-ratio, dx ∝ h² on h-sqrt-dx; None on fixed-h."""
+    p = expected_order(operator, formula, path, layout, jitter, kernel)
+    return {"fixed-ratio": p, "h-sqrt-dx": 2 * p}.get(path)
+
+
+def rows(reverse_sgaf=False):
+    """The synthetic table. reverse_sgaf swaps BGAF and SGAF amplitudes (a thesis claim then fails)."""
+    noise = orthogonal_noise()
+    out = []
+    for operator, fields in (("gradient", GRADIENT_FIELDS), ("laplacian", LAPLACIAN_FIELDS)):
+        for formula in sorted({f for (o, f) in BASE_ORDER if o == operator}):
+            for field in fields:
+                c = 1.0
+                if field.startswith("constant"):
+                    c = float(field.split("=")[1])
+                amplitude = AMPLITUDE[(operator, formula)]
+                if reverse_sgaf and operator == "gradient" and formula in ("basic", "symmetric"):
+                    amplitude = AMPLITUDE[(operator, "symmetric" if formula == "basic" else "basic")]
+                for kernel in KERNEL_OFFSET:
+                    for (layout, jitter) in LAYOUT_OFFSET:
+                        for path in PATH_OFFSET:
+                            p = expected_order(operator, formula, path, layout, jitter, kernel)
+                            if reverse_sgaf and formula in ("basic", "symmetric") and operator == "gradient":
+                                p = expected_order(operator, "symmetric" if formula == "basic" else "basic",
+                                                   path, layout, jitter, kernel)
+                            case = f"{operator}/{formula}/{kernel}/{field}/{layout}/{path}"
+                            previous = None
+                            for level, dx in enumerate(from_dx):
+                                h = h_of(path, dx)
+                                if field.startswith("constant") and formula in EXACT_ON_CONSTANTS:
+                                    error = ROUNDOFF * c
+                                else:
+                                    error = amplitude * c * dx ** p * math.exp(noise[level])
+                                order = ("" if previous is None else
+                                         math.log(previous[1] / error) / math.log(previous[0] / dx))
+                                previous = (dx, error)
+                                for region in ("interior", "all"):
+                                    for norm in ("l2", "linf"):
+                                        scale = (1.0 if region == "interior" else 3.0) * \
+                                                (1.0 if norm == "l2" else 2.0)
+                                        out.append({
+                                            "study": "synthetic", "case": case, "operator": operator,
+                                            "formula": formula, "kernel": kernel, "field": field,
+                                            "layout": layout, "jitter": jitter, "path": path,
+                                            "level": level, "n_particles": int(round(1 / dx)) ** 2,
+                                            "dx": dx, "h": h, "h_over_dx": h / dx, "region": region,
+                                            "norm": norm, "error": error * scale,
+                                            "observed_order": order})
+    return out
+
+
+def write_table(directory, table, fmt="csv"):
+    os.makedirs(directory, exist_ok=True)
+    columns = list(table[0].keys())
+    if fmt == "csv":
+        with open(os.path.join(directory, "results.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=columns)
+            w.writeheader()
+            for r in table:
+                w.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in r.items()})
+    else:
+        with open(os.path.join(directory, "results.json"), "w") as f:
+            json.dump([{k: (None if v == "" else v) for k, v in r.items()} for r in table], f)
+
+
+def write_velocity_field(path, n=7):
+    """A lattice with a moving central block (before) and a smoothed field (after)."""
+    with open(path, "w") as f:
+        f.write("x,y,kind,w_x,w_y,v_x,v_y,div_before,div_after\n")
+        for i in range(n):
+            for j in range(n):
+                x, y = (i + 0.5) / n, (j + 0.5) / n
+                inside = abs(x - 0.5) < 0.15 and abs(y - 0.5) < 0.15
+                wx = 0.5 if inside else 0.0
+                vx, vy = 0.5 * math.sin(math.pi * x) ** 2 * math.sin(2 * math.pi * y), \
+                    -0.5 * math.sin(2 * math.pi * x) * math.sin(math.pi * y) ** 2
+                f.write(f"{x},{y},fluid,{wx},0,{vx},{vy},{(x - 0.5) * wx},{1e-3 * (x - 0.5)}\n")
+
+
+# --- benchmarks: time = a N^k so the scaling exponents are known -------------
+BENCH_SIZES = (1000, 4000, 16000, 64000)
+BENCH_LAWS = {  # name: (amplitude in ns, exponent)
+    "NeighborSearch/cell-list": (50.0, 1.0),
+    "NeighborSearch/nanoflann": (200.0, 1.1),
+    "NeighborSearch/brute-force": (1.0, 2.0),
+    "Gradient/difference": (30.0, 1.0),
+    "Solve/cgnr": (10.0, 1.5),
+    "Solve/SimplicialLDLT": (5.0, 1.6),
+}
+STREAM_GBPS = 10.0
+OPERATOR_GBPS = 4.0
+REGRESSED = "NeighborSearch/cell-list"
+REGRESSION_FACTOR = 1.3        # the second run's cell-list is 30% slower
+
+
+def bench_time_ns(name, n):
+    a, k = BENCH_LAWS[name]
+    return a * n ** k
+
+
+def benchmark_run(date, slowdown=None, commit="abc123"):
+    slowdown = slowdown or {}
+    entries = []
+    for name in BENCH_LAWS:
+        for n in BENCH_SIZES:
+            t = bench_time_ns(name, n) * slowdown.get(name, 1.0)
+            for rep, factor in enumerate((0.99, 1.01)):    # two repetitions, median = t
+                e = {"name": f"{name}/{n}/real_time", "run_name": f"{name}/{n}/real_time",
+                     "run_type": "iteration", "repetitions": 2, "repetition_index": rep, "threads": 1,
+                     "iterations": 10, "real_time": t * factor, "cpu_time": t * factor, "time_unit": "ns"}
+                if name.startswith("Gradient"):
+                    e["GB/s"] = OPERATOR_GBPS
+                entries.append(e)
+            entries.append({"name": f"{name}/{n}/real_time_mean", "run_name": f"{name}/{n}/real_time",
+                            "run_type": "aggregate", "aggregate_name": "mean", "real_time": 1e99,
+                            "cpu_time": 1e99, "time_unit": "ns"})
+        entries.append({"name": f"{name}_BigO", "run_name": name, "run_type": "aggregate",
+                        "aggregate_name": "BigO", "cpu_coefficient": 1.0, "big_o": "N"})
+        entries.append({"name": f"{name}_RMS", "run_name": name, "run_type": "aggregate",
+                        "aggregate_name": "RMS", "rms": 0.01})
+    entries.append({"name": "Stream/Triad/1000000", "run_name": "Stream/Triad/1000000",
+                    "run_type": "iteration", "repetitions": 1, "repetition_index": 0, "threads": 1,
+                    "iterations": 100, "real_time": 2.4e6, "cpu_time": 2.4e6, "time_unit": "ns",
+                    "GB/s": STREAM_GBPS})
+    return {"context": {"date": date, "host_name": "synthetic", "num_cpus": 2, "mhz_per_cpu": 2000,
+                        "library_build_type": "release", "commit": commit},
+            "benchmarks": entries}
+
+
+def write_benchmarks(directory):
+    os.makedirs(directory, exist_ok=True)
+    # Written newest first in file-name order, so sorting must use the context date.
+    with open(os.path.join(directory, "a-second.json"), "w") as f:
+        json.dump(benchmark_run("2026-12-13T12:00:00+00:00",
+                                {REGRESSED: REGRESSION_FACTOR}, "def456"), f)
+    with open(os.path.join(directory, "b-first.json"), "w") as f:
+        json.dump(benchmark_run("2026-12-12T12:00:00+00:00"), f)
