@@ -1,0 +1,75 @@
+// cgnr: conjugate gradients on the normal equations A^T A q = A^T b, the
+// thesis's solver (method.md §4), in the CGLS arrangement (A^T A is never
+// formed; the residual r = b - A q is updated, which is numerically better
+// than CG on an assembled A^T A). Unpreconditioned, as in the thesis.
+// Starting from q = 0 keeps every iterate in range(A^T), the orthogonal
+// complement of null(A) = span{1}: in exact arithmetic q has zero mean over
+// ALL particles (the minimum-norm solution); rounding adds a small constant,
+// and project() removes the fluid mean anyway (design.md pitfall).
+#include "solver_impl.hpp"
+
+namespace sphv {
+namespace {
+
+class Cgnr final : public Solver {
+ public:
+  std::string_view name() const override { return "cgnr"; }
+  ConvergenceMeasure measure() const override { return ConvergenceMeasure::NormalEquations; }
+
+ protected:
+  void do_compute(const SparseMatrixR& A, SolverReport& r) override {
+    r.memory_bytes = 4 * static_cast<std::size_t>(A.rows()) * sizeof(double);
+    r.memory_method = "estimate: 4 work vectors of N doubles (A^T A is not formed)";
+  }
+
+  Outcome do_solve(const Eigen::VectorXd& b, Eigen::VectorXd& q, SolverReport& rep) override {
+    const SparseMatrixR& A = *A_;
+    const int max_it = detail::default_iterations(*this, A.rows());
+    const double tol = options().tolerance;
+    const double b_norm = b.norm();
+    Eigen::VectorXd r = b;  // q = 0
+    Eigen::VectorXd s = A.transpose() * r;
+    const double s0 = s.norm();
+    Eigen::VectorXd p = s;
+    double gamma = s.squaredNorm();
+    Outcome out;
+    for (int k = 0; k < max_it; ++k) {
+      const Eigen::VectorXd t = A * p;
+      const double tt = t.squaredNorm();
+      if (!(tt > 0.0)) {
+        out.status = SolverStatus::NumericalIssue;
+        out.message = "CGNR breakdown: A p = 0 at iteration " + std::to_string(k + 1);
+        return out;
+      }
+      const double alpha = gamma / tt;
+      q += alpha * p;
+      r -= alpha * t;
+      s = A.transpose() * r;
+      const double gamma_new = s.squaredNorm();
+      out.iterations = k + 1;
+      // Recurrence residuals (equal to the true ones in exact arithmetic; the
+      // base class re-measures the returned q).
+      rep.residual_history.push_back(r.norm() / b_norm);
+      const double m = std::sqrt(gamma_new) / s0;
+      rep.measure_history.push_back(m);
+      if (m <= tol) return out;
+      if (!std::isfinite(m)) {
+        out.status = SolverStatus::NumericalIssue;
+        out.message = "CGNR produced a non-finite residual";
+        return out;
+      }
+      p = s + (gamma_new / gamma) * p;
+      gamma = gamma_new;
+    }
+    out.status = SolverStatus::NotConverged;
+    out.message = "CGNR reached the iteration limit " + std::to_string(max_it) +
+                  " with normal residual " + std::to_string(rep.measure_history.back());
+    return out;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Solver> detail::make_cgnr() { return std::make_unique<Cgnr>(); }
+
+}  // namespace sphv

@@ -1,0 +1,96 @@
+// cholmod: the normal equations A^T A q = A^T b by CHOLMOD's supernodal
+// Cholesky factorisation, with the constant null space fixed by pinning.
+//
+// Why pinning is valid: the least-squares solutions are q* + c 1. Exactly one
+// of them has q_k = 0. It satisfies every normal equation i != k with column
+// k dropped, and the equation k holds automatically, because the normal
+// equations sum to 1^T A^T (A q - b) = (A 1)^T (A q - b) = 0. So replacing
+// row and column k of A^T A by the identity row (and (A^T b)_k by 0) gives a
+// symmetric positive definite system whose solution is that least-squares
+// solution. k is the unknown with the largest diagonal of A^T A.
+//
+// Forming A^T A squares the condition number, so a few steps of iterative
+// refinement on the normal equations (reusing the factor) follow until the
+// normal residual meets the tolerance; `iterations` counts those steps.
+#include <Eigen/CholmodSupport>
+
+#include "solver_impl.hpp"
+
+namespace sphv {
+namespace {
+
+/// Refinement steps allowed after the first solve.
+constexpr int kMaxRefinementSteps = 5;
+
+using ColMatrix = Eigen::SparseMatrix<double>;
+
+class Factor : public Eigen::CholmodSupernodalLLT<ColMatrix, Eigen::Lower> {
+ public:
+  /// Entries of the numerical factor (supernodal: xsize values).
+  std::size_t factor_values() const {
+    return this->m_cholmodFactor != nullptr ? this->m_cholmodFactor->xsize : 0;
+  }
+};
+
+class Cholmod final : public Solver {
+ public:
+  std::string_view name() const override { return "cholmod"; }
+  ConvergenceMeasure measure() const override { return ConvergenceMeasure::NormalEquations; }
+
+ protected:
+  void do_compute(const SparseMatrixR& A, SolverReport& r) override {
+    const ColMatrix Ac = A;
+    ColMatrix M = Ac.transpose() * Ac;
+    M.diagonal().maxCoeff(&pin_);
+    const Eigen::Index k = pin_;
+    M.prune([k](Eigen::Index row, Eigen::Index col, double) { return (row != k && col != k) || row == col; });
+    M.coeffRef(k, k) = 1.0;
+    M.makeCompressed();
+    factor_ = std::make_unique<Factor>();
+    factor_->compute(M);
+    if (factor_->info() != Eigen::Success) {
+      r.status = SolverStatus::NumericalIssue;
+      r.message = "CHOLMOD could not factorise the pinned A^T A (not positive definite: is A's "
+                  "rank below N-1?)";
+      return;
+    }
+    r.memory_bytes = factor_->factor_values() * sizeof(double) +
+                     static_cast<std::size_t>(M.nonZeros()) * (sizeof(double) + sizeof(int));
+    r.memory_method = "factor values (CHOLMOD xsize) + the pinned A^T A; CHOLMOD's own peak "
+                      "counter (memory_usage) is " +
+                      std::to_string(factor_->cholmod().memory_usage) + " bytes";
+  }
+
+  Outcome do_solve(const Eigen::VectorXd& b, Eigen::VectorXd& q, SolverReport& rep) override {
+    const SparseMatrixR& A = *A_;
+    Outcome out;
+    Eigen::VectorXd rhs = A.transpose() * b;
+    for (int step = 0; step <= kMaxRefinementSteps; ++step) {
+      rhs[pin_] = 0.0;
+      const Eigen::VectorXd dq = factor_->solve(rhs);
+      if (factor_->info() != Eigen::Success) {
+        out.status = SolverStatus::NumericalIssue;
+        out.message = "CHOLMOD solve failed";
+        return out;
+      }
+      q += dq;
+      out.iterations = step;
+      if (record(q, rep) <= options().tolerance) return out;
+      rhs = A.transpose() * (b - A * q);
+    }
+    out.status = SolverStatus::NotConverged;
+    out.message = "CHOLMOD: normal residual " + std::to_string(rep.measure_history.back()) +
+                  " after " + std::to_string(kMaxRefinementSteps) + " refinement steps";
+    return out;
+  }
+
+ private:
+  std::unique_ptr<Factor> factor_;
+  Eigen::Index pin_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Solver> detail::make_cholmod() { return std::make_unique<Cholmod>(); }
+
+}  // namespace sphv

@@ -1,0 +1,80 @@
+// bicgstab and gmres: Krylov methods on A q = b' (b' = b projected onto
+// range(A), solvers.hpp) with an incomplete LU (ILUT) preconditioner, from
+// Eigen (BiCGSTAB) and Eigen's unsupported module (GMRES). Beyond the thesis:
+// the standard choices for a non-symmetric sparse system. Eigen does not
+// expose their iterates, so residual_history holds the final value only.
+#include <Eigen/IterativeLinearSolvers>
+#include <unsupported/Eigen/IterativeSolvers>
+
+#include "solver_impl.hpp"
+
+namespace sphv {
+namespace {
+
+/// ILUT drops entries below kIlutDropTolerance times the row norm and keeps
+/// at most kIlutFillFactor times the row's non-zeros in each of L and U:
+/// Saad's customary middle ground between cost and strength.
+constexpr double kIlutDropTolerance = 1e-4;
+constexpr int kIlutFillFactor = 10;
+/// GMRES restart length (Saad's customary GMRES(30)).
+constexpr int kGmresRestart = 30;
+
+template <class Method>
+class IlutKrylov final : public Solver {
+ public:
+  explicit IlutKrylov(std::string_view name) : name_(name) {}
+  std::string_view name() const override { return name_; }
+  ConvergenceMeasure measure() const override { return ConvergenceMeasure::ProjectedSystem; }
+
+ protected:
+  void do_compute(const SparseMatrixR& A, SolverReport& r) override {
+    method_ = std::make_unique<Method>();
+    method_->preconditioner().setDroptol(kIlutDropTolerance);
+    method_->preconditioner().setFillfactor(kIlutFillFactor);
+    if constexpr (requires(Method& m) { m.set_restart(1); }) method_->set_restart(kGmresRestart);
+    method_->compute(A);
+    if (method_->info() != Eigen::Success) {
+      r.status = SolverStatus::NumericalIssue;
+      r.message = "ILUT preconditioner failed";
+      return;
+    }
+    const std::size_t nnz = static_cast<std::size_t>(A.nonZeros());
+    std::size_t vectors = 8;  // BiCGSTAB's work vectors
+    if constexpr (requires(Method& m) { m.set_restart(1); }) vectors = kGmresRestart + 3;
+    r.memory_bytes = 2 * static_cast<std::size_t>(kIlutFillFactor) * nnz * (sizeof(double) + sizeof(int)) +
+                     vectors * static_cast<std::size_t>(A.rows()) * sizeof(double);
+    r.memory_method = "upper bound: ILUT fill (2 x fill factor x nnz(A)) + work vectors";
+  }
+
+  Outcome do_solve(const Eigen::VectorXd& b, Eigen::VectorXd& q, SolverReport& rep) override {
+    method_->setTolerance(options().tolerance);
+    method_->setMaxIterations(detail::default_iterations(*this, b.size()));
+    q = method_->solve(b);
+    Outcome out;
+    out.iterations = static_cast<int>(method_->iterations());
+    record(q, rep);
+    if (method_->info() != Eigen::Success) {
+      out.status = SolverStatus::NotConverged;
+      out.message = std::string(name_) + " stopped after " + std::to_string(out.iterations) +
+                    " iterations with estimated residual " + std::to_string(method_->error());
+    }
+    return out;
+  }
+
+ private:
+  std::string_view name_;
+  std::unique_ptr<Method> method_;
+};
+
+}  // namespace
+
+std::unique_ptr<Solver> detail::make_bicgstab() {
+  return std::make_unique<IlutKrylov<Eigen::BiCGSTAB<SparseMatrixR, Eigen::IncompleteLUT<double>>>>(
+      "bicgstab");
+}
+std::unique_ptr<Solver> detail::make_gmres() {
+  return std::make_unique<IlutKrylov<Eigen::GMRES<SparseMatrixR, Eigen::IncompleteLUT<double>>>>(
+      "gmres");
+}
+
+}  // namespace sphv
