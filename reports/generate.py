@@ -98,7 +98,8 @@ def main(argv=None):
         if args.only != "convergence":
             runs = benchmark_runs.load_runs(args.benchmarks)
         if args.only != "dashboard":
-            convergence_md.write(stage, args.out, source, rows, series, velocity, command)
+            convergence_md.write(stage, args.out, source, rows, series, velocity, command,
+                                 results_table.build_info(args.results))
         if args.only != "convergence":
             dashboard_html.write(stage, args.out, runs, command)
     except InputError as e:

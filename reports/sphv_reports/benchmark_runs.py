@@ -17,6 +17,7 @@ from datetime import datetime, timezone
 
 from .errors import InputError
 
+HISTORY_DIR = "history"
 TIME_UNIT_SECONDS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 STANDARD_KEYS = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads",
                  "iterations", "real_time", "cpu_time", "time_unit", "family_index",
@@ -26,6 +27,10 @@ OPTION_TOKEN = re.compile(r"^(real_time|process_time|manual_time|\w+:.*)$")
 STREAM_NAME = re.compile(r"stream|triad", re.IGNORECASE)
 PEER_NAME = re.compile(r"nanoflann|kd-?tree|brute|simplicialldlt|sparselu|eigen", re.IGNORECASE)
 BANDWIDTH_COUNTER = re.compile(r"gb/s|gb_per_s|gbps|bandwidth", re.IGNORECASE)
+# Byte-rate counters, in order of preference: "bytes/s" is the compulsory traffic
+# benchmarks/bench_operators.cpp counts (and STREAM's); bytes_per_second is
+# Google Benchmark's SetBytesProcessed.
+BYTE_RATE_COUNTERS = ("bytes/s", "bytes_per_second")
 
 
 @dataclass
@@ -43,8 +48,9 @@ class Measurement:
         for k, v in self.counters.items():
             if BANDWIDTH_COUNTER.search(k):
                 return v
-        if "bytes_per_second" in self.counters:
-            return self.counters["bytes_per_second"] / 1e9
+        for k in BYTE_RATE_COUNTERS:
+            if k in self.counters:
+                return self.counters[k] / 1e9
         return None
 
 
@@ -58,10 +64,13 @@ class Run:
     errors: list                # (name, message) of benchmarks that reported an error
 
     def stream_gbps(self):
-        """The best STREAM-triad bandwidth measured in this run, GB/s (None if absent)."""
-        values = [m.gbps() for m in self.measurements.values() if STREAM_NAME.search(m.name)]
-        values = [v for v in values if v is not None and v > 0]
-        return max(values) if values else None
+        """The STREAM-triad bandwidth of this run, GB/s, at its largest array (the DRAM limit:
+        smaller arrays fit the caches); None if the run has no STREAM measurement."""
+        streams = [m for m in self.measurements.values()
+                   if STREAM_NAME.search(m.name) and m.gbps() is not None and m.gbps() > 0]
+        if not streams:
+            return None
+        return max(streams, key=lambda m: (m.n or 0, m.gbps())).gbps()
 
 
 def split_name(name):
@@ -106,12 +115,22 @@ def _median(values):
     return values[mid] if len(values) % 2 else 0.5 * (values[mid - 1] + values[mid])
 
 
-def load_run(path):
+def read_json(path):
     try:
         with open(path, encoding="utf-8") as f:
-            doc = json.load(f)
+            return json.load(f)
     except json.JSONDecodeError as e:
         raise InputError(f"{path}: not valid JSON: {e}") from None
+
+
+def is_benchmark_json(doc):
+    """Google Benchmark output has a 'benchmarks' list; other JSON (benchmarks/summarize.py's
+    summary.json) is not a run."""
+    return isinstance(doc, dict) and "benchmarks" in doc
+
+
+def load_run(path, doc=None):
+    doc = read_json(path) if doc is None else doc
     if not isinstance(doc, dict) or not isinstance(doc.get("context"), dict) \
             or not isinstance(doc.get("benchmarks"), list):
         raise InputError(f"{path}: not Google Benchmark JSON (needs 'context' and 'benchmarks')")
@@ -147,13 +166,20 @@ def load_run(path):
 
 
 def load_runs(directory):
-    """Every run in the directory, oldest first; InputError when there is none or one is malformed."""
+    """Every run in the directory (and in its history/ folder, where older runs may be kept),
+    oldest first; InputError when there is none or one is malformed. Other JSON files (with
+    no 'benchmarks' list) and the complexity/ folder (its _BigO/_RMS fits) are not runs."""
     if not os.path.isdir(directory):
         raise InputError(f"benchmark directory {directory!r} does not exist (run benchmarks/run.sh)")
-    paths = sorted(glob.glob(os.path.join(directory, "*.json")))
-    if not paths:
-        raise InputError(f"{directory}: no benchmark JSON files (run benchmarks/run.sh)")
-    runs = [load_run(p) for p in paths]
+    paths = sorted(glob.glob(os.path.join(directory, "*.json"))
+                   + glob.glob(os.path.join(directory, HISTORY_DIR, "**", "*.json"), recursive=True))
+    runs = []
+    for p in paths:
+        doc = read_json(p)
+        if is_benchmark_json(doc):
+            runs.append(load_run(p, doc))
+    if not runs:
+        raise InputError(f"{directory}: no Google Benchmark JSON files (run benchmarks/run.sh)")
     if not any(r.measurements for r in runs):
         raise InputError(f"{directory}: the JSON files hold no benchmark measurements")
     runs.sort(key=lambda r: (r.date, r.path))

@@ -3,7 +3,8 @@ log(dx) (or log(h)) over a series' levels, using each level's actual dx and h
 (style.md: never an assumed refinement ratio).
 
 A series whose errors are all at round-off is "exact", not fitted: its slope
-would only measure round-off noise.
+would only measure round-off noise; levels at round-off in an otherwise inexact
+series are left out of its fit.
 """
 import math
 from dataclasses import dataclass
@@ -54,7 +55,9 @@ def fit_series(series, variable="dx"):
         return Fit("undefined", n_levels=len(errors), finest_error=finest)
     if all(e <= EXACT_ERROR for _, e in finite):
         return Fit("exact", n_levels=len(finite), finest_error=finest)
-    usable = [(x, e) for x, e in finite if e > 0]
+    # Levels at round-off are left out: the logarithm of round-off is noise, and
+    # one such level (an exact coarse level) would dominate the slope.
+    usable = [(x, e) for x, e in finite if e > EXACT_ERROR]
     if len(usable) < MIN_LEVELS_FOR_FIT:
         return Fit("too-few", n_levels=len(usable), finest_error=finest)
     x = [u[0] for u in usable]

@@ -3,6 +3,8 @@ figures and order tables, the projection, the thesis case's velocity field, a
 usage guide, and every series in an appendix. Every number is computed here
 from the table; the prose around it is fixed.
 """
+import csv
+import io
 import math
 import os
 
@@ -10,6 +12,7 @@ from . import convergence_plots, thesis_claims, usage_guide, velocity_field
 from .convergence_fit import EXACT_ERROR, fit_series, median
 
 OPERATOR_ORDER = ("gradient", "laplacian", "divergence", "projection")
+SERIES_CSV = "series-orders.csv"
 STATUS_MARK = {"PASS": "✅ PASS", "FAIL": "❌ FAIL", "NOT EVALUATED": "⚪ NOT EVALUATED"}
 
 
@@ -54,20 +57,28 @@ def _claims_section(rows):
            "Each claim of method.md §3 is tested on every comparable set of rows (same case, "
            "kernel, layout, path, level, region and norm; only the formula — or the constant — differs). "
            f"Ties are errors within {thesis_claims.TIE_RELATIVE:g} relative of each other (round-off), "
-           "and count against a claim of strict ordering.", "",
-           "| claim | source | result | evidence | worst counter-example |", "|---|---|---|---|---|"]
+           "and count against a claim of strict ordering; \"never reversed?\" says whether the opposite "
+           "ordering was ever seen.", "",
+           "| claim | source | result | evidence | never reversed? | worst counter-example |",
+           "|---|---|---|---|---|---|"]
     for c in claims:
+        reversed_text = "—" if c.total == 0 else ("yes" if c.violations == 0 else f"no ({c.violations})")
         out.append(f"| {c.statement} | {c.source} | {STATUS_MARK[c.status]} | {c.evidence} | "
-                   f"{c.worst or '—'} |")
+                   f"{reversed_text} | {c.worst or '—'} |")
     breakdown = [c for c in claims if c.by_layout and c.status == "FAIL"]
     if breakdown:
-        out += ["", "Where a claim fails, by layout (holds / ties / violated):", "",
+        out += ["", "Where a claim fails, by layout and boundary band (holds / ties / violated):", "",
                 "| claim | " + " | ".join(sorted({l for c in breakdown for l in c.by_layout})) + " |",
                 "|---|" + "---|" * len({l for c in breakdown for l in c.by_layout})]
         layouts = sorted({l for c in breakdown for l in c.by_layout})
         for c in breakdown:
             cells = ["/".join(str(n) for n in c.by_layout[l]) if l in c.by_layout else "—" for l in layouts]
             out.append(f"| {c.statement} | " + " | ".join(cells) + " |")
+        clean = [l for l in layouts if all(c.by_layout.get(l, [0, 0, 0])[1:] == [0, 0] for c in breakdown)]
+        if clean:
+            out += ["", f"All {len(breakdown)} failing claims hold in every comparison on: "
+                        f"{', '.join(clean)}; the ties and violations are all on "
+                        f"{', '.join(l for l in layouts if l not in clean)}."]
     passed = sum(c.status == "PASS" for c in claims)
     failed = sum(c.status == "FAIL" for c in claims)
     out += ["", f"Summary: {passed} passed, {failed} failed, "
@@ -94,13 +105,18 @@ def _operator_section(op, series, stage, out_dir):
     out += [f"### Observed orders ({op}, {region} {norm})", "",
             "Least-squares slope of log(error) against log(dx) over each series' levels (positive = "
             "converging); cells give the median [min, max] (number of series) over all other "
-            f"columns. \"exact\" = every level at round-off (≤ {EXACT_ERROR:g}).", "",
+            f"columns. \"exact\" = every level at round-off (≤ {EXACT_ERROR:g}); levels at round-off in an "
+            "otherwise inexact series are left out of its fit.", "",
             "By refinement path:", ""]
     out += order_table(chosen, "path") + [""]
     out += ["By refinement path, against h (fixed-h paths have no slope against h):", ""]
     out += order_table([s for s in chosen if s.path != "fixed-h"], "path", "h") + [""]
     out += ["By layout:", ""] + order_table(chosen, "layout") + [""]
     out += ["By kernel:", ""] + order_table(chosen, "kernel") + [""]
+    for column, title in (("band", "By boundary band (`band` = true: every fluid particle has full support)"),
+                          ("dim", "By dimension")):
+        if len({getattr(s, column) for s in chosen}) > 1:
+            out += [f"{title}:", ""] + order_table(chosen, column) + [""]
     undefined = sorted({(s.formula, s.kernel) for s in mine if fit_series(s).status == "undefined"})
     if undefined:
         out += ["Undefined (NaN errors in the table — the formula gives no number for the kernel): "
@@ -187,28 +203,46 @@ def _velocity_section(path, stage, out_dir):
     return out
 
 
-def _appendix(series):
-    out = ["## Appendix: every series", "", "<details><summary>All series with their least-squares "
-           "orders against dx and h (click to open)</summary>", "",
-           "| operator | formula | kernel | field | layout | jitter | path | h/dx | region | norm | levels "
-           "| finest error | order (dx) | order (h) |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+SERIES_CSV_COLUMNS = ("operator", "formula", "kernel", "field", "layout", "jitter", "path", "h_over_dx",
+                      "dim", "band", "region", "norm", "levels", "dx_coarsest", "dx_finest",
+                      "error_coarsest", "error_finest", "order_dx", "order_h", "fit_status", "case")
+
+
+def _series_csv(series):
+    """Every series with its least-squares orders, as CSV text (too long for the Markdown)."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(SERIES_CSV_COLUMNS)
     for s in series:
         fd, fh = fit_series(s, "dx"), fit_series(s, "h")
-        ratio = f"{s.ratio:g}" if s.ratio is not None else "varies"
-        out.append(f"| {s.operator} | {s.formula} | {s.kernel} | {s.field} | {s.layout} | {s.jitter:g} | "
-                   f"{s.path} | {ratio} | {s.region} | {s.norm} | {len(s.levels)} | "
-                   f"{s.levels[-1]['error']:.3g} | {fd.text()} | {fh.text()} |")
-    return out + ["", "</details>", ""]
+        w.writerow([s.operator, s.formula, s.kernel, s.field, s.layout, f"{s.jitter:g}", s.path,
+                    f"{s.ratio:g}" if s.ratio is not None else "varies", s.dim, s.band, s.region, s.norm,
+                    len(s.levels), f"{s.levels[0]['dx']:.6g}", f"{s.levels[-1]['dx']:.6g}",
+                    f"{s.levels[0]['error']:.6g}", f"{s.levels[-1]['error']:.6g}",
+                    f"{fd.slope:.4f}" if fd.status == "fit" else "",
+                    f"{fh.slope:.4f}" if fh.status == "fit" else "", fd.status, s.case])
+    return buf.getvalue()
 
 
-def write(stage, out_dir, source_path, rows, series, velocity_csv, command):
+def _appendix(series, stage, out_dir):
+    stage.write_text(os.path.join(out_dir, SERIES_CSV), _series_csv(series))
+    return ["## Appendix: every series", "",
+            f"[`{SERIES_CSV}`]({SERIES_CSV}) lists all {len(series)} series (one case, region and norm "
+            "each) with their least-squares orders against dx and h; `fit_status` is `fit`, `exact` (every "
+            "level at round-off), `undefined` (NaN errors), `too-few` or `constant-variable`.", ""]
+
+
+def write(stage, out_dir, source_path, rows, series, velocity_csv, command, build=None):
     """Renders every figure into the stage and the Markdown text; returns the claims."""
     claims_md, claims = _claims_section(rows)
     studies = sorted({r["study"] for r in rows})
     body = ["# sphv convergence report", "",
             f"Generated by `{command}` from `{source_path}` "
             f"({len(rows)} rows, {len(series)} series, study {', '.join(studies)}). "
-            "Do not edit: regenerate.", "",
+            "Do not edit: regenerate.", ""]
+    if build:
+        body += ["Results made by sphv " + ", ".join(f"{k} {v}" for k, v in sorted(build.items())) + ".", ""]
+    body += [
             "Contents: [claims](#the-thesiss-claims-checked-against-the-table) · "
             + " · ".join(f"[{op}](#operator-{op})" for op in _operators(series))
             + " · [projection](#the-projection) · [velocity field](#the-thesiss-case-velocity-field-"
@@ -223,6 +257,6 @@ def write(stage, out_dir, source_path, rows, series, velocity_csv, command):
              "Generated from the table (not hand-written): for each operator and layout, the formula "
              "with the smallest finest-level error among comparable cases, then the best kernel for it.", ""]
     body += usage_guide.guide_lines(series) or ["- The table has too few comparable cases to rank."]
-    body += [""] + _appendix(series)
+    body += [""] + _appendix(series, stage, out_dir)
     stage.write_text(os.path.join(out_dir, "convergence.md"), "\n".join(body))
     return claims

@@ -52,6 +52,10 @@ def representative(series, operator):
     norms = {s.norm for s in mine}
     norm = "l2" if "l2" in norms else sorted(norms)[0]
     mine = [s for s in mine if s.region == region and s.norm == norm]
+    # 2D with a boundary band (full support: the formula, not the edge) when the table says.
+    dim = _pick({s.dim for s in mine}, ("2", ""))
+    band = _pick({s.band for s in mine}, ("true", ""))
+    mine = [s for s in mine if s.dim == dim and s.band == band]
     counts = {}
     for s in mine:
         counts[s.kernel] = counts.get(s.kernel, 0) + 1
@@ -62,7 +66,9 @@ def representative(series, operator):
     ratios = sorted({s.ratio for s in mine if s.path == "fixed-ratio" and s.ratio is not None})
     ratio = min(ratios, key=lambda r: abs(r - THESIS_H_OVER_DX)) if ratios else None
     mine = [s for s in mine if s.path != "fixed-ratio" or s.ratio == ratio]
-    description = (f"kernel `{kernel}`, field `{field_name}`, region `{region}`, norm `{norm}`"
+    description = ((f"{dim}D, " if dim else "") + ("boundary band, " if band == "true" else
+                                                    "no boundary band, " if band == "false" else "")
+                   + f"kernel `{kernel}`, field `{field_name}`, region `{region}`, norm `{norm}`"
                    + (f", fixed-ratio h/dx = {ratio:g}" if ratio is not None else ""))
     return mine, description
 
@@ -145,14 +151,14 @@ def convergence_figure(series, operator, variable, path_png):
             ax.set_ylabel(f"{operator} error (absolute)")
             if not all_x:
                 ax.text(0.5, 0.5, "no data", ha="center", va="center", transform=ax.transAxes)
-    fig.suptitle(f"{operator}: error against {variable} — {description.replace('`', '')}",
-                 fontsize=FONT_SIZE + 2)
+    fig.suptitle(f"{operator}: error against {variable}\n{description.replace('`', '')}",
+                 fontsize=FONT_SIZE + 1)
     fig.legend(list(handles.values()), list(handles.keys()), loc="lower center",
                ncol=min(4, max(1, len(handles))), fontsize=FONT_SIZE, frameon=False)
     legend_rows = math.ceil(len(handles) / 4)
     fig_height = fig.get_size_inches()[1]
     fig.tight_layout(rect=(0, (LEGEND_ROW_INCHES * legend_rows + 0.15) / fig_height, 1,
-                           1 - 0.45 / fig_height))
+                           1 - 0.6 / fig_height))
     fig.savefig(path_png, dpi=FIG_DPI, format="png")
     plt.close(fig)
     return description, drawn

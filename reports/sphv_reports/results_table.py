@@ -25,9 +25,12 @@ INT_COLUMNS = ("level", "n_particles")
 # observed_order is empty on a series' first level (interfaces.md).
 OPTIONAL_FLOAT_COLUMNS = ("observed_order",)
 
+# Columns sphv verify adds after the 18 of interfaces.md (results.hpp); read
+# when present, "" otherwise: the dimension and whether a boundary band was used.
+EXTRA_TEXT_COLUMNS = ("dim", "band")
 # What identifies one refinement series: everything but the level and its numbers.
 SERIES_KEY = ("study", "case", "operator", "formula", "kernel", "field", "layout", "jitter", "path",
-              "region", "norm")
+              "region", "norm", "dim", "band")
 
 
 @dataclass
@@ -82,6 +85,9 @@ def _typed_row(raw, path, line):
         if value is None:
             raise InputError(f"{path}: row {line}: column '{c}' is missing")
         row[c] = str(value).strip()
+    for c in EXTRA_TEXT_COLUMNS:
+        value = raw.get(c, "")
+        row[c] = str(value).lower() if isinstance(value, bool) else str(value).strip()
     for c in FLOAT_COLUMNS:
         row[c] = _parse_float(raw.get(c), path, line, c)
     for c in INT_COLUMNS:
@@ -147,6 +153,17 @@ def find_table(directory):
         if os.path.isfile(candidate):
             return candidate
     raise InputError(f"{directory}: no results.csv or results.json (run `sphv verify --out {directory}`)")
+
+
+def build_info(directory):
+    """The build record sphv verify keeps in results.json ("build": commit, time, ...), or {}."""
+    try:
+        with open(os.path.join(directory, "results.json"), encoding="utf-8") as f:
+            doc = json.load(f)
+    except (OSError, json.JSONDecodeError):
+        return {}
+    build = doc.get("build") if isinstance(doc, dict) else None
+    return build if isinstance(build, dict) else {}
 
 
 def load_rows(directory):

@@ -20,7 +20,7 @@ from .convergence_fit import EXACT_ERROR
 TIE_RELATIVE = 1e-6
 
 MATCH_COLUMNS = ("study", "operator", "kernel", "field", "layout", "jitter", "path", "level",
-                 "region", "norm", "h_over_dx")
+                 "region", "norm", "h_over_dx", "dim", "band")
 
 _CONSTANT_PATTERNS = (re.compile(r"(?:^|[^A-Za-z])C\s*=\s*([-+]?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?)"),
                       re.compile(r"constant[-_ ]?([-+]?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?)"))
@@ -63,7 +63,7 @@ def _match_key(row, without):
     elif without == "constant":
         case, field_name = _strip_constant(case), _strip_constant(field_name)
     cols = [c for c in MATCH_COLUMNS if c not in (without, "field")]
-    return (case, field_name) + tuple(row[c] for c in cols)
+    return (case, field_name) + tuple(row.get(c, "") for c in cols)
 
 
 @dataclass
@@ -73,6 +73,7 @@ class Claim:
     status: str = "NOT EVALUATED"      # PASS, FAIL, NOT EVALUATED
     holds: int = 0
     ties: int = 0
+    ties_exact: int = 0                 # ties where both errors are at round-off
     violations: int = 0
     evidence: str = ""
     worst: str = ""
@@ -82,8 +83,12 @@ class Claim:
     def total(self):
         return self.holds + self.ties + self.violations
 
-    def record(self, layout, outcome):
+    def record(self, row, outcome):
+        layout = row["layout"] + {"true": " + band", "false": " no band"}.get(row.get("band", ""), "")
         counts = self.by_layout.setdefault(layout, [0, 0, 0])
+        if outcome == "tie-exact":
+            self.ties_exact += 1
+            outcome = "tie"
         index = {"hold": 0, "tie": 1, "violation": 2}[outcome]
         counts[index] += 1
         if outcome == "hold":
@@ -100,7 +105,9 @@ class Claim:
             return
         self.status = "PASS" if self.violations == 0 and self.ties == 0 else "FAIL"
         self.evidence = (f"holds in {self.holds} of {self.total} comparisons"
-                         + (f", ties at round-off in {self.ties}" if self.ties else "")
+                         + (f", ties in {self.ties} ({self.ties_exact} with both errors at round-off "
+                            f"≤ {EXACT_ERROR:g}, {self.ties - self.ties_exact} equal to {TIE_RELATIVE:g} "
+                            f"relative)" if self.ties else "")
                          + (f", violated in {self.violations}" if self.violations else "")
                          + f" ({what})")
 
@@ -122,7 +129,7 @@ def _claim_exactness(rows, formula, exact, statement, label):
             continue
         is_exact = r["error"] <= EXACT_ERROR
         outcome = "hold" if is_exact == exact else "violation"
-        claim.record(r["layout"], outcome)
+        claim.record(r, outcome)
         if outcome == "violation":
             badness = r["error"] if exact else -r["error"]
             if worst is None or badness > worst[0]:
@@ -143,9 +150,12 @@ def _pairs(rows, better, worse):
 
 
 def _outcome(smaller, larger):
-    """'hold' when smaller < larger beyond round-off, 'tie' within it, else 'violation'."""
+    """'hold' when smaller < larger beyond round-off; 'tie-exact' when both are at round-off,
+    'tie' when equal to TIE_RELATIVE; else 'violation'."""
     scale = max(smaller, larger)
-    if scale <= EXACT_ERROR or abs(larger - smaller) <= TIE_RELATIVE * scale:
+    if scale <= EXACT_ERROR:
+        return "tie-exact"
+    if abs(larger - smaller) <= TIE_RELATIVE * scale:
         return "tie"
     return "hold" if smaller < larger else "violation"
 
@@ -155,7 +165,7 @@ def _claim_ordering(rows, better, worse, statement, label, source="method.md §3
     worst = None
     for b, w in _pairs(rows, better, worse):
         outcome = _outcome(b["error"], w["error"])
-        claim.record(b["layout"], outcome)
+        claim.record(b, outcome)
         if outcome == "violation":
             ratio = b["error"] / w["error"] if w["error"] > 0 else math.inf
             if worst is None or ratio > worst[0]:
@@ -168,7 +178,7 @@ def _claim_ordering(rows, better, worse, statement, label, source="method.md §3
 
 
 def _claim_grows_with_constant(rows, formula):
-    claim = Claim(f"{formula_label(formula)}'s error on f = C grows with |C|",
+    claim = Claim(f"{formula_label(formula)}'s error on f = C grows with C (C > 0)",
                   "method.md §3 (paper §2.2.1)")
     groups = {}
     for r in _finite(rows):
@@ -186,7 +196,7 @@ def _claim_grows_with_constant(rows, formula):
             if c1 == c0:
                 continue
             outcome = _outcome(r0["error"], r1["error"])
-            claim.record(r0["layout"], outcome)
+            claim.record(r0, outcome)
             if outcome == "violation" and worst is None:
                 worst = (c0, r0, c1, r1)
     claim.conclude("consecutive constants C in otherwise identical cases")

@@ -8,7 +8,7 @@ hand-written opinion: every sentence is generated from these counts.
 """
 import math
 
-from .convergence_fit import fit_series, median
+from .convergence_fit import EXACT_ERROR, fit_series, median
 from .thesis_claims import _case_without
 
 # Preferred region and norm for rankings: the interior (full support) l2 error
@@ -19,7 +19,7 @@ PREFERRED_NORM = "l2"
 # divergence, not convergence (a first-order method shows ~1).
 NON_CONVERGING_ORDER = 0.25
 RANK_COLUMNS = ("study", "operator", "formula", "kernel", "field", "layout", "jitter", "path",
-                "region", "norm", "h_over_dx")
+                "region", "norm", "h_over_dx", "dim", "band")
 
 
 def _preferred(series):
@@ -37,31 +37,40 @@ def _finest_rows(series):
 
 
 def rank(rows, by):
-    """{candidate: (wins, comparisons, geometric-mean error ratio to the best)} over comparable groups."""
+    """{candidate: (wins, comparisons, geometric-mean error ratio to the best, exact ties)} over
+    comparable groups; a group where several candidates are exact is a tie, not a win."""
     groups = {}
     for r in rows:
         case = _case_without(r["case"], r[by]) if by in ("formula", "kernel") else r["case"]
-        key = (case,) + tuple(r[c] for c in RANK_COLUMNS if c != by)
+        key = (case,) + tuple(r.get(c, "") for c in RANK_COLUMNS if c != by)
         groups.setdefault(key, []).append(r)
-    wins, seen, log_ratio = {}, {}, {}
+    wins, seen, log_ratio, ties = {}, {}, {}, {}
     for members in groups.values():
         if len({m[by] for m in members}) < 2:
             continue
-        best = min(m["error"] for m in members)
-        floor = max(best, 1e-300)
+        # Errors at round-off all count as EXACT_ERROR: exact is exact, and ratios
+        # of round-off noise would mean nothing.
+        best = max(min(m["error"] for m in members), EXACT_ERROR)
         winner = min(members, key=lambda m: m["error"])[by]
-        wins[winner] = wins.get(winner, 0) + 1
+        if min(m["error"] for m in members if m[by] != winner) > EXACT_ERROR:
+            wins[winner] = wins.get(winner, 0) + 1
+        else:                                         # several exact: a tie, no win
+            for m in members:
+                if m["error"] <= EXACT_ERROR:
+                    ties[m[by]] = ties.get(m[by], 0) + 1
         for m in members:
             seen[m[by]] = seen.get(m[by], 0) + 1
-            log_ratio.setdefault(m[by], []).append(math.log(max(m["error"], 1e-300) / floor))
-    return {c: (wins.get(c, 0), seen[c], math.exp(sum(v) / len(v))) for c, v in log_ratio.items()}
+            log_ratio.setdefault(m[by], []).append(math.log(max(m["error"], EXACT_ERROR) / best))
+    return {c: (wins.get(c, 0), seen[c], math.exp(sum(v) / len(v)), ties.get(c, 0))
+            for c, v in log_ratio.items()}
 
 
 def _ranking_text(ranking, noun):
     ordered = sorted(ranking.items(), key=lambda kv: (-kv[1][0], kv[1][2]))
-    best, (w, n, _) = ordered[0]
-    others = ", ".join(f"`{c}` {g:.3g}×" for c, (_, _, g) in ordered[1:])
-    return (f"`{best}` has the smallest error in {w} of {n} comparable cases"
+    best, (w, n, _, t) = ordered[0]
+    others = ", ".join(f"`{c}` {g:.3g}×" for c, (_, _, g, _) in ordered[1:])
+    tie_text = f", exact together with another in {t}" if t else ""
+    return (f"`{best}` has the smallest error in {w} of {n} comparable cases{tie_text}"
             + (f" (geometric-mean error relative to the best {noun}: {others})" if others else "")), best
 
 

@@ -151,7 +151,8 @@ BENCH_LAWS = {  # name: (amplitude in ns, exponent)
     "Solve/cgnr": (10.0, 1.5),
     "Solve/SimplicialLDLT": (5.0, 1.6),
 }
-STREAM_GBPS = 10.0
+STREAM_GBPS = 10.0        # at the largest array: the DRAM limit
+CACHE_STREAM_GBPS = 30.0  # at a cache-resident array: must not be the reference
 OPERATOR_GBPS = 4.0
 REGRESSED = "NeighborSearch/cell-list"
 REGRESSION_FACTOR = 1.3        # the second run's cell-list is 30% slower
@@ -173,7 +174,8 @@ def benchmark_run(date, slowdown=None, commit="abc123"):
                      "run_type": "iteration", "repetitions": 2, "repetition_index": rep, "threads": 1,
                      "iterations": 10, "real_time": t * factor, "cpu_time": t * factor, "time_unit": "ns"}
                 if name.startswith("Gradient"):
-                    e["GB/s"] = OPERATOR_GBPS
+                    e["bytes/s"] = OPERATOR_GBPS * 1e9    # as benchmarks/bench_operators.cpp counts
+                    e["pair_model_bytes/s"] = 10 * OPERATOR_GBPS * 1e9
                 entries.append(e)
             entries.append({"name": f"{name}/{n}/real_time_mean", "run_name": f"{name}/{n}/real_time",
                             "run_type": "aggregate", "aggregate_name": "mean", "real_time": 1e99,
@@ -182,10 +184,12 @@ def benchmark_run(date, slowdown=None, commit="abc123"):
                         "aggregate_name": "BigO", "cpu_coefficient": 1.0, "big_o": "N"})
         entries.append({"name": f"{name}_RMS", "run_name": name, "run_type": "aggregate",
                         "aggregate_name": "RMS", "rms": 0.01})
-    entries.append({"name": "Stream/Triad/1000000", "run_name": "Stream/Triad/1000000",
-                    "run_type": "iteration", "repetitions": 1, "repetition_index": 0, "threads": 1,
-                    "iterations": 100, "real_time": 2.4e6, "cpu_time": 2.4e6, "time_unit": "ns",
-                    "GB/s": STREAM_GBPS})
+    # STREAM at a cache-sized array (fast) and at a DRAM-sized one (the limit the operators use)
+    for n, gbps in ((1 << 21, CACHE_STREAM_GBPS), (1 << 27, STREAM_GBPS)):
+        entries.append({"name": f"Stream/triad/{n}/real_time", "run_name": f"Stream/triad/{n}/real_time",
+                        "run_type": "iteration", "repetitions": 1, "repetition_index": 0, "threads": 1,
+                        "iterations": 100, "real_time": 24.0 * n / gbps, "cpu_time": 1.0,
+                        "time_unit": "ns", "bytes/s": gbps * 1e9})
     return {"context": {"date": date, "host_name": "synthetic", "num_cpus": 2, "mhz_per_cpu": 2000,
                         "library_build_type": "release", "commit": commit},
             "benchmarks": entries}
@@ -199,3 +203,10 @@ def write_benchmarks(directory):
                                 {REGRESSED: REGRESSION_FACTOR}, "def456"), f)
     with open(os.path.join(directory, "b-first.json"), "w") as f:
         json.dump(benchmark_run("2026-12-12T12:00:00+00:00"), f)
+    # Not runs: benchmarks/summarize.py's summary and the complexity fits.
+    with open(os.path.join(directory, "summary.json"), "w") as f:
+        json.dump({"targets": [], "exponents": {}}, f)
+    os.makedirs(os.path.join(directory, "complexity"), exist_ok=True)
+    with open(os.path.join(directory, "complexity", "bench.json"), "w") as f:
+        json.dump({"context": {"date": "2026-12-14T00:00:00"},
+                   "benchmarks": [{"name": "X_BigO", "big_o": "N"}]}, f)

@@ -3,6 +3,7 @@ known power laws: both outputs exist with their sections, and the orders and
 exponents they print are the powers the inputs were built from. Bad inputs
 exit with status 2, a message naming the problem, and leave old outputs alone.
 """
+import csv
 import json
 import math
 import os
@@ -25,13 +26,10 @@ def run_generator(*args):
     return subprocess.run([PYTHON, GENERATOR, *args], capture_output=True, text=True, timeout=300)
 
 
-def appendix_rows(markdown):
-    """The appendix table of convergence.md as dicts."""
-    section = markdown.split("## Appendix: every series", 1)[1]
-    lines = [l for l in section.splitlines() if l.startswith("| ") and not l.startswith("| operator")]
-    names = ("operator", "formula", "kernel", "field", "layout", "jitter", "path", "ratio", "region",
-             "norm", "levels", "finest", "order_dx", "order_h")
-    return [dict(zip(names, [c.strip() for c in l.strip("|").split("|")])) for l in lines]
+def series_rows(out_dir):
+    """reports/series-orders.csv (every series with its orders) as dicts."""
+    with open(os.path.join(out_dir, "series-orders.csv"), newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
 
 
 class GenerateFromSynthetic(unittest.TestCase):
@@ -79,7 +77,8 @@ class GenerateFromSynthetic(unittest.TestCase):
                 self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n", fig)
 
     def test_every_series_order_is_the_synthetic_power(self):
-        rows = appendix_rows(self.md)
+        rows = series_rows(self.out)
+        self.assertIn("(series-orders.csv)", self.md)
         # 4 gradient formulas x 5 fields + 3 Laplacians x 2 fields, x 2 kernels x 2 layouts x 3 paths x 4
         self.assertEqual(len(rows), (4 * 5 + 3 * 2) * 2 * 2 * 3 * 4)
         checked = 0
@@ -90,11 +89,12 @@ class GenerateFromSynthetic(unittest.TestCase):
             p_h = synthetic.expected_order_vs_h(r["operator"], r["formula"], r["path"], r["layout"],
                                                 float(r["jitter"]), r["kernel"])
             if exact:
-                self.assertEqual(r["order_dx"], "exact", r)
+                self.assertEqual((r["fit_status"], r["order_dx"]), ("exact", ""), r)
                 continue
+            self.assertEqual(r["fit_status"], "fit", r)
             self.assertAlmostEqual(float(r["order_dx"]), p, places=2, msg=str(r))
             if p_h is None:
-                self.assertEqual(r["order_h"], "—", r)
+                self.assertEqual(r["order_h"], "", r)
             else:
                 self.assertAlmostEqual(float(r["order_h"]), p_h, places=2, msg=str(r))
             checked += 1
@@ -121,7 +121,12 @@ class GenerateFromSynthetic(unittest.TestCase):
         # corrected has the smallest amplitude and the largest power: it must win every comparison.
         guide = self.md.split("## Which formula and kernel to use when", 1)[1].split("## Appendix", 1)[0]
         line = next(l for l in guide.splitlines() if l.startswith("- **gradient, lattice**"))
-        self.assertRegex(line, r"formula `corrected` has the smallest error in (\d+) of \1 comparable")
+        # per layout: 5 fields x 2 kernels x 3 paths comparisons; on the 2 constants difference
+        # and corrected are both exact (a tie, not a win)
+        n = len(synthetic.GRADIENT_FIELDS) * len(synthetic.KERNEL_OFFSET) * len(synthetic.PATH_OFFSET)
+        exact = 2 * len(synthetic.KERNEL_OFFSET) * len(synthetic.PATH_OFFSET)
+        self.assertIn(f"formula `corrected` has the smallest error in {n - exact} of {n} comparable cases, "
+                      f"exact together with another in {exact}", line)
         line = next(l for l in guide.splitlines() if l.startswith("- **laplacian, jittered**"))
         self.assertIn("formula `difference`", line)
         # symmetric on jittered fixed-h has order 0.5 - 0.3 - 0.4 (+0.1) < 0.25: does not converge.
@@ -140,12 +145,14 @@ class GenerateFromSynthetic(unittest.TestCase):
         self.assertIn(f"<td>NeighborSearch</td><td>cell-list</td><td>nanoflann</td><td>{n:,}</td>"
                       f"<td>{ratio:.3g}×</td>", self.html)
         fraction = synthetic.OPERATOR_GBPS / synthetic.STREAM_GBPS
-        self.assertIn(f"{fraction:.0%}", self.html)
+        n_gradient = len(synthetic.BENCH_SIZES)
+        self.assertEqual(len(re.findall(rf"<td>{synthetic.STREAM_GBPS:.3g}</td><td><span class=\"bar\"[^>]*></span> "
+                                        rf"{fraction:.0%}</td>", self.html)), n_gradient)
 
     def test_dashboard_history_flags_the_regression_only(self):
         flagged = re.findall(r'<tr class="bad"><td>([^<]+)</td>', self.html)
         self.assertEqual(sorted(flagged), sorted(f"{synthetic.REGRESSED}/{n}" for n in synthetic.BENCH_SIZES))
-        self.assertIn("2 run(s) in the history", self.html)
+        self.assertIn("2 run(s) in the history", self.html)   # summary.json and complexity/ are not runs
 
     def test_dashboard_skips_aggregates_and_is_self_contained(self):
         # Repetitions reduce to their median; the aggregate entries (a 1e99 mean) must not join them.
@@ -168,7 +175,7 @@ class GenerateFromSynthetic(unittest.TestCase):
         self.assertEqual(proc.returncode, 0, proc.stderr)
         with open(os.path.join(out, "convergence.md"), encoding="utf-8") as f:
             md = f.read()
-        self.assertEqual(appendix_rows(md), appendix_rows(self.md))
+        self.assertEqual(series_rows(out), series_rows(self.out))
         self.assertFalse(os.path.exists(os.path.join(out, "dashboard.html")))
 
 
@@ -250,7 +257,7 @@ class BadInput(unittest.TestCase):
     def test_no_benchmark_runs(self):
         empty = os.path.join(self.tmp, "empty")
         os.makedirs(empty)
-        self.assert_refused("no benchmark JSON files",
+        self.assert_refused("no Google Benchmark JSON files",
                             args=("--results", self.results, "--benchmarks", empty, "--out", self.out))
 
     def test_help_documents_the_options(self):

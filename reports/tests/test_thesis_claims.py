@@ -65,7 +65,7 @@ class ThesisClaims(unittest.TestCase):
 
     def test_growth_with_c_needs_two_constants(self):
         rows = [r for r in self.rows if r["field"] != "constant C=10"]  # only C = 1 left
-        c = claims_by_statement(rows)["BGAF's error on f = C grows with |C|"]
+        c = claims_by_statement(rows)["BGAF's error on f = C grows with C (C > 0)"]
         self.assertEqual(c.status, "NOT EVALUATED")
         self.assertIn("not evaluable", c.evidence)
 
