@@ -1,0 +1,77 @@
+// Assembly of the projection system A q = b (method.md §4) on banded
+// problems (fluid + boundary band, h/dx = 2, support/problems.hpp):
+//
+//   Assembly2D/<laplacian>/N   assemble_projection (matrix and right-hand
+//                              side), difference or brookshaw rows
+//   Setup2D/<laplacian>/N      everything from positions to A and b: neighbour
+//                              search, density summation, assembly
+//   Assembly3D/..., Setup3D/...  the same in 3D
+//
+// Target (issue #5, reported, not asserted): Assembly2D at N = 10^6 under
+// 1 s on 2 cores. Counters: rows/s, nonzeros/s, matrix_bytes (Eigen CSR:
+// 12 B per non-zero + 4 B per row) and peak_heap_bytes.
+//
+// Run: build/<dir>/benchmarks/bench_assembly --benchmark_filter=Assembly2D
+#include <string>
+
+#include "support/bench_main.hpp"
+#include "support/heap_meter.hpp"
+#include "support/projection_problem.hpp"
+
+namespace sphv::bench {
+namespace {
+
+template <int D>
+void run_assembly(benchmark::State& state, LaplacianFormula lap, bool with_setup) {
+  const auto n = state.range(0);
+  const Problem<D>& p = problem<D>(n, /*banded=*/true);
+  const auto w = velocity_field(p.ps);
+  const std::span<const Vec<D>> ws(w);
+  // Setup starts from the positions alone: densities are summed again.
+  ParticleSet<D> ps = p.ps;
+  auto once = [&] {
+    if (!with_setup) return assemble_projection(lap, Discretization<D>(p.ps, p.nl, p.W), ws);
+    const NeighborList nl = find_neighbors(ps, p.h);
+    update_density(ps, nl, p.W);
+    return assemble_projection(lap, Discretization<D>(ps, nl, p.W), ws);
+  };
+  ProjectionSystem sys;
+  const double peak = peak_extra_heap_bytes([&] { sys = once(); });
+  for (auto _ : state) {
+    ProjectionSystem s = once();
+    benchmark::DoNotOptimize(s.A.valuePtr());
+    benchmark::ClobberMemory();
+  }
+  using benchmark::Counter;
+  state.SetComplexityN(n);
+  state.counters["rows/s"] = Counter(static_cast<double>(n), Counter::kIsIterationInvariantRate);
+  state.counters["nonzeros/s"] =
+      Counter(static_cast<double>(sys.A.nonZeros()), Counter::kIsIterationInvariantRate);
+  state.counters["matrix_bytes"] = matrix_bytes(sys.A);
+  state.counters["peak_heap_bytes"] = peak;
+}
+
+template <int D>
+void register_dimension(const Config& cfg, const std::vector<std::int64_t>& sizes,
+                        std::int64_t smoke) {
+  for (bool setup : {false, true})
+    for (auto lap : {LaplacianFormula::Difference, LaplacianFormula::Brookshaw}) {
+      const std::string name = std::string(setup ? "Setup" : "Assembly") + std::to_string(D) +
+                               "D/" + std::string(formula_name(lap));
+      auto* b = benchmark::RegisterBenchmark(
+          family_name(cfg, name).c_str(),
+          [lap, setup](benchmark::State& s) { run_assembly<D>(s, lap, setup); });
+      configure(b, cfg, sizes, {smoke});
+    }
+}
+
+}  // namespace
+
+void register_benchmarks(const Config& cfg) {
+  // N counts fluid and band particles: sides 32, 100, 316, 1000 (2D) and
+  // 10, 22, 47, 63 (3D), fluid sides 4 less.
+  register_dimension<2>(cfg, {1024, 10000, 99856, 1000000}, 256);
+  register_dimension<3>(cfg, {1000, 10648, 103823, 250047}, 512);
+}
+
+}  // namespace sphv::bench
