@@ -102,21 +102,26 @@ def _operator_section(op, series, stage, out_dir):
             out += [f"![{op}: error against {variable}](figures/{name})", "",
                     f"*Error against {variable}, one line per formula, reference slopes dotted (1) and "
                     f"dashed (2); {caption}.*", ""]
+    fields = usage_guide.order_fields(chosen)
+    ordered = [s for s in chosen if s.field in fields]
     out += [f"### Observed orders ({op}, {region} {norm})", "",
             "Least-squares slope of log(error) against log(dx) over each series' levels (positive = "
             "converging); cells give the median [min, max] (number of series) over all other "
             f"columns. \"exact\" = every level at round-off (≤ {EXACT_ERROR:g}); levels at round-off in an "
             "otherwise inexact series are left out of its fit.", "",
-            "By refinement path:", ""]
-    out += order_table(chosen, "path") + [""]
+            "By field (every field):", ""]
+    out += order_table(chosen, "field") + [""]
+    out += [f"The tables below use the fields on which no formula is exact ({', '.join(sorted(fields))}): "
+            "an exact result has no order.", "", "By refinement path:", ""]
+    out += order_table(ordered, "path") + [""]
     out += ["By refinement path, against h (fixed-h paths have no slope against h):", ""]
-    out += order_table([s for s in chosen if s.path != "fixed-h"], "path", "h") + [""]
-    out += ["By layout:", ""] + order_table(chosen, "layout") + [""]
-    out += ["By kernel:", ""] + order_table(chosen, "kernel") + [""]
+    out += order_table([s for s in ordered if s.path != "fixed-h"], "path", "h") + [""]
+    out += ["By layout:", ""] + order_table(ordered, "layout") + [""]
+    out += ["By kernel:", ""] + order_table(ordered, "kernel") + [""]
     for column, title in (("band", "By boundary band (`band` = true: every fluid particle has full support)"),
                           ("dim", "By dimension")):
-        if len({getattr(s, column) for s in chosen}) > 1:
-            out += [f"{title}:", ""] + order_table(chosen, column) + [""]
+        if len({getattr(s, column) for s in ordered}) > 1:
+            out += [f"{title}:", ""] + order_table(ordered, column) + [""]
     undefined = sorted({(s.formula, s.kernel) for s in mine if fit_series(s).status == "undefined"})
     if undefined:
         out += ["Undefined (NaN errors in the table — the formula gives no number for the kernel): "

@@ -19,7 +19,7 @@ body { font-family: system-ui, sans-serif; margin: 1.5em auto; max-width: 1320px
 h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 1.6em; }
 table { border-collapse: collapse; margin: .6em 0; font-size: .92em; }
 th, td { border: 1px solid #ccc; padding: .25em .6em; text-align: right; }
-th { background: #f2f2f2; } td:first-child, th:first-child { text-align: left; }
+th { background: #f2f2f2; } td { overflow-wrap: anywhere; } td:first-child, th:first-child { text-align: left; }
 .charts { display: flex; flex-wrap: wrap; gap: 1em; }
 .chart { border: 1px solid #ddd; padding: .3em; background: #fff; }
 .bad { background: #fbdada; } .good { background: #dff3df; }
@@ -27,6 +27,20 @@ th { background: #f2f2f2; } td:first-child, th:first-child { text-align: left; }
 .note { color: #555; font-size: .92em; max-width: 1000px; }
 #render-status { color: #777; font-size: .85em; }
 """
+
+
+# Context entries shown per run, when present (benchmarks/run.sh's --benchmark_context
+# keys and Google Benchmark's own).
+RUN_CONTEXT_KEYS = ("sphv_commit", "commit", "sphv_dirty", "sphv_build_type", "sphv_compiler",
+                    "sphv_cxx_flags", "omp_num_threads", "omp_max_threads", "num_cpus", "protocol",
+                    "load_average_1_5_15")
+
+
+def _context_text(value):
+    if isinstance(value, list):
+        return " / ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in value)
+    text = str(value)
+    return text[:12] if len(text) == 40 and all(c in "0123456789abcdef" for c in text) else text
 
 
 def _e(text):
@@ -68,10 +82,12 @@ def render(runs, command):
     charts, sections = {}, []
     last = runs[-1]
 
-    ctx_keys = sorted(k for k, v in last.context.items() if isinstance(v, (str, int, float)))
-    ctx_rows = [[_e(k), _e(last.context[k])] for k in ctx_keys]
-    sections.append("<h2>Latest run</h2>" + f"<p>{_e(os.path.basename(last.path))}, "
-                    f"{len(runs)} run(s) in the history.</p>" + _table(["context", "value"], ctx_rows))
+    shown = [k for k in RUN_CONTEXT_KEYS if any(k in r.context for r in runs)]
+    run_rows = [[_e(os.path.basename(r.path)), _e(r.date_text)]
+                + [_e(_context_text(r.context.get(k, "—"))) for k in shown] for r in runs]
+    sections.append(f"<h2>Runs</h2><p>{len(runs)} Google Benchmark JSON file(s); the newest is "
+                    f"{_e(os.path.basename(last.path))}.</p>"
+                    + _table(["file", "context date"] + shown, run_rows))
     if any(r.errors for r in runs):
         err_rows = [[_e(os.path.basename(r.path)), _e(n), _e(m)] for r in runs for n, m in r.errors]
         sections.append("<h2>Benchmarks that reported an error</h2>" + _table(["run", "benchmark", "error"], err_rows))
@@ -127,7 +143,7 @@ def render(runs, command):
                         "machine's limit).</p>"
                         + _table(["benchmark", "GB/s", "STREAM triad GB/s", "fraction of STREAM"], rows))
     else:
-        sections.append("<h2>Bandwidth</h2><p>No benchmark reports a GB/s or bytes_per_second counter.</p>")
+        sections.append("<h2>Bandwidth</h2><p>No benchmark reports a bytes/s, bytes_per_second or GB/s counter.</p>")
 
     if len(runs) >= 1:
         divs = []

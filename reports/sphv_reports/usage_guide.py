@@ -32,6 +32,14 @@ def _preferred(series):
     return []
 
 
+def order_fields(series):
+    """The fields on which no series of these is exact: only there does an order say how fast a
+    formula converges (an exact result has no order). All fields when every field has one."""
+    fields = {s.field for s in series}
+    exact = {s.field for s in series if fit_series(s, "dx").status == "exact"}
+    return (fields - exact) or fields
+
+
 def _finest_rows(series):
     return [s.levels[-1] for s in series if s.levels and math.isfinite(s.levels[-1]["error"])]
 
@@ -89,7 +97,8 @@ def guide_lines(series):
                 continue
             text, best_formula = _ranking_text(formulas, "formula")
             orders = {}
-            for s in subset:
+            fields = order_fields(subset)
+            for s in (s for s in subset if s.field in fields):
                 fit = fit_series(s, "dx")
                 if fit.status == "fit":
                     orders.setdefault(s.formula, []).append(fit.slope)
@@ -102,7 +111,8 @@ def guide_lines(series):
                 kernel_text = f" With `{best_formula}`, kernel: {ktext}."
             lines.append(f"- **{op}, {layout}** (finest level, {chosen[0].region} {chosen[0].norm}): "
                          f"formula {text}.{kernel_text}"
-                         + (f" Median observed order against dx: {order_text}." if order_text else ""))
+                         + (f" Median observed order against dx (fields {', '.join(sorted(fields))}): "
+                            f"{order_text}." if order_text else ""))
     bad = {}
     for s in chosen:
         fit = fit_series(s, "dx")

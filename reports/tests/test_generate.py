@@ -101,13 +101,17 @@ class GenerateFromSynthetic(unittest.TestCase):
         self.assertGreater(checked, 300)
 
     def test_order_table_cell_is_the_median_over_its_series(self):
-        # basic gradient, fixed-ratio, interior l2: the series over 5 fields x 2 kernels x 2 layouts.
+        # basic gradient, fixed-ratio, interior l2: the series over the fields on which no formula
+        # is exact (the constants are left out) x 2 kernels x 2 layouts.
+        fields = [f for f in synthetic.GRADIENT_FIELDS if not f.startswith("constant")]
+        self.assertIn(f"no formula is exact ({', '.join(sorted(fields))})", self.md)
         powers = sorted(synthetic.expected_order("gradient", "basic", "fixed-ratio", layout, jitter, kernel)
-                        for _ in synthetic.GRADIENT_FIELDS for kernel in synthetic.KERNEL_OFFSET
+                        for _ in fields for kernel in synthetic.KERNEL_OFFSET
                         for (layout, jitter) in synthetic.LAYOUT_OFFSET)
         n = len(powers)
         median = 0.5 * (powers[n // 2 - 1] + powers[n // 2])
-        section = self.md.split("## Operator: gradient", 1)[1].split("By refinement path, against h", 1)[0]
+        section = self.md.split("## Operator: gradient", 1)[1].split("By refinement path:", 1)[1]
+        section = section.split("By refinement path, against h", 1)[0]
         header = next(l for l in section.splitlines() if l.startswith("| formula |"))
         columns = [c.strip() for c in header.strip("|").split("|")]
         basic = next(l for l in section.splitlines() if l.startswith("| basic |"))
@@ -152,7 +156,7 @@ class GenerateFromSynthetic(unittest.TestCase):
     def test_dashboard_history_flags_the_regression_only(self):
         flagged = re.findall(r'<tr class="bad"><td>([^<]+)</td>', self.html)
         self.assertEqual(sorted(flagged), sorted(f"{synthetic.REGRESSED}/{n}" for n in synthetic.BENCH_SIZES))
-        self.assertIn("2 run(s) in the history", self.html)   # summary.json and complexity/ are not runs
+        self.assertIn("<p>2 Google Benchmark JSON file(s);", self.html)   # summary.json and complexity/ are not runs
 
     def test_dashboard_skips_aggregates_and_is_self_contained(self):
         # Repetitions reduce to their median; the aggregate entries (a 1e99 mean) must not join them.
