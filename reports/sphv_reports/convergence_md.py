@@ -259,8 +259,10 @@ def write(stage, out_dir, source_path, rows, series, velocity_csv, command, buil
     body += _projection_numbers(series)
     body += _velocity_section(velocity_csv, stage, out_dir)
     body += ["## Which formula and kernel to use when", "",
-             "Generated from the table (not hand-written): for each operator and layout, the formula "
-             "with the smallest finest-level error among comparable cases, then the best kernel for it.", ""]
+             "Generated from the table (not hand-written): for each operator, where a formula is exact; "
+             "then for each layout, on the fields no formula is exact on, the formula with the smallest "
+             "finest-level error among comparable cases, the best kernel for it, and the median observed "
+             "orders; last, the combinations that do not converge.", ""]
     body += usage_guide.guide_lines(series) or ["- The table has too few comparable cases to rank."]
     body += [""] + _appendix(series, stage, out_dir)
     stage.write_text(os.path.join(out_dir, "convergence.md"), "\n".join(body))

@@ -13,6 +13,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
 
 from .convergence_fit import EXACT_ERROR  # noqa: E402
 from .thesis_claims import formula_label  # noqa: E402
@@ -30,9 +31,14 @@ FIG_DPI = 110
 PANEL_INCHES = (4.6, 3.6)
 FONT_SIZE = 11
 LEGEND_ROW_INCHES = 0.3
-FORMULA_STYLES = {"basic": ("tab:blue", "o"), "difference": ("tab:orange", "s"),
-                  "symmetric": ("tab:green", "^"), "corrected": ("tab:red", "D"),
-                  "brookshaw": ("tab:purple", "v")}
+# A y range narrower than this factor gets ticks at 1, 2, 5 x 10^k (else one or no label shows).
+NARROW_DECADES = 300.0
+# colour, marker, line style, marker size: distinct styles and sizes keep lines
+# that coincide (BGAF, DGAF and SGAF on a lattice) visible on top of each other.
+FORMULA_STYLES = {"basic": ("tab:blue", "o", "-", 8), "difference": ("tab:orange", "s", "--", 6),
+                  "symmetric": ("tab:green", "^", ":", 5), "corrected": ("tab:red", "D", "-", 5),
+                  "brookshaw": ("tab:purple", "v", "-.", 5)}
+DEFAULT_STYLE = (None, "x", "-", 5)
 VARIABLE_LABEL = {"dx": "particle spacing dx (length units)",
                   "h": "support radius h (length units)"}
 
@@ -127,12 +133,13 @@ def convergence_figure(series, operator, variable, path_png):
                 xs = [p[0] for p in pts]
                 ys = [max(p[1], EXACT_PLOT_FLOOR) for p in pts]
                 exact = all(p[1] <= EXACT_ERROR for p in pts)
-                color, marker = FORMULA_STYLES.get(formula, (None, "x"))
+                color, marker, linestyle, size = FORMULA_STYLES.get(formula, DEFAULT_STYLE)
                 label = formula_label(formula, operator)
                 label = formula if label == formula else f"{formula} ({label})"
                 if exact:
                     label += f" — exact (≤{EXACT_ERROR:g}, drawn at {EXACT_PLOT_FLOOR:g})"
-                (line,) = ax.plot(xs, ys, marker=marker, color=color, linewidth=1.6, markersize=5,
+                (line,) = ax.plot(xs, ys, marker=marker, color=color, linestyle=linestyle, linewidth=1.8,
+                                  markersize=size, markerfacecolor="none" if size >= 8 else color,
                                   label=label)
                 handles.setdefault(label, line)
                 all_x += xs
@@ -144,6 +151,15 @@ def convergence_figure(series, operator, variable, path_png):
                     handles.setdefault(l_, h_)
             ax.set_xscale("log")
             ax.set_yscale("log")
+            # Ticks at 1, 2, 5 times powers of ten, labelled plainly; no crowded minor labels.
+            ax.xaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 3.0, 5.0)))
+            ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+            ax.xaxis.set_minor_formatter(NullFormatter())
+            y_lo, y_hi = ax.get_ylim()
+            if y_hi / y_lo < NARROW_DECADES:
+                ax.yaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+                ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+                ax.yaxis.set_minor_formatter(NullFormatter())
             ax.grid(True, which="major", alpha=0.35)
             ax.set_title(f"{path} — {layout}" + (f" (jitter {jitter:g} dx)" if jitter else ""),
                          fontsize=FONT_SIZE)
@@ -158,7 +174,7 @@ def convergence_figure(series, operator, variable, path_png):
     legend_rows = math.ceil(len(handles) / 4)
     fig_height = fig.get_size_inches()[1]
     fig.tight_layout(rect=(0, (LEGEND_ROW_INCHES * legend_rows + 0.15) / fig_height, 1,
-                           1 - 0.6 / fig_height))
+                           1 - 0.5 / fig_height))
     fig.savefig(path_png, dpi=FIG_DPI, format="png")
     plt.close(fig)
     return description, drawn

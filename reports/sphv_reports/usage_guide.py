@@ -82,26 +82,54 @@ def _ranking_text(ranking, noun):
             + (f" (geometric-mean error relative to the best {noun}: {others})" if others else "")), best
 
 
+def _exactness_line(op, op_series):
+    """Which formulas are exact (every level at round-off) on which fields, in how many series."""
+    parts = []
+    for formula in sorted({s.formula for s in op_series}):
+        fields = []
+        for field_name in sorted({s.field for s in op_series if s.formula == formula}):
+            mine = [s for s in op_series if s.formula == formula and s.field == field_name]
+            exact = sum(1 for s in mine if fit_series(s, "dx").status == "exact")
+            if exact == len(mine):
+                fields.append(f"{field_name}")
+            elif exact:
+                fields.append(f"{field_name} ({exact} of {len(mine)} series)")
+        if fields:
+            parts.append(f"`{formula}` on {', '.join(fields)}")
+    if not parts:
+        return None
+    return (f"- **{op}, exact** (every level at round-off ≤ {EXACT_ERROR:g}): " + "; ".join(parts) + ".")
+
+
 def guide_lines(series):
-    """Markdown bullet lines, one per operator and layout, plus the non-converging combinations."""
+    """Markdown bullet lines: per operator, where formulas are exact; per operator and layout,
+    the most accurate formula and kernel on the fields no formula is exact on; and the
+    combinations that do not converge there."""
     lines = []
     chosen = _preferred(series)
     operators = sorted({s.operator for s in chosen})
+    bad = {}
     for op in operators:
         op_series = [s for s in chosen if s.operator == op]
+        exact_line = _exactness_line(op, op_series)
+        if exact_line:
+            lines.append(exact_line)
         for layout in sorted({s.layout for s in op_series}):
             subset = [s for s in op_series if s.layout == layout]
+            fields = order_fields(subset)
+            subset = [s for s in subset if s.field in fields]
             rows = _finest_rows(subset)
             formulas = rank(rows, "formula")
             if len(formulas) < 2:
                 continue
             text, best_formula = _ranking_text(formulas, "formula")
             orders = {}
-            fields = order_fields(subset)
-            for s in (s for s in subset if s.field in fields):
+            for s in subset:
                 fit = fit_series(s, "dx")
                 if fit.status == "fit":
                     orders.setdefault(s.formula, []).append(fit.slope)
+                    if fit.slope < NON_CONVERGING_ORDER:
+                        bad.setdefault((s.operator, s.formula, s.layout, s.path), []).append(fit.slope)
             order_text = ", ".join(f"{f} {median(v):.2f}" for f, v in sorted(orders.items()))
             kernel_rows = [r for r in rows if r["formula"] == best_formula]
             kernels = rank(kernel_rows, "kernel")
@@ -109,21 +137,16 @@ def guide_lines(series):
             if len(kernels) >= 2:
                 ktext, _ = _ranking_text(kernels, "kernel")
                 kernel_text = f" With `{best_formula}`, kernel: {ktext}."
-            lines.append(f"- **{op}, {layout}** (finest level, {chosen[0].region} {chosen[0].norm}): "
-                         f"formula {text}.{kernel_text}"
-                         + (f" Median observed order against dx (fields {', '.join(sorted(fields))}): "
-                            f"{order_text}." if order_text else ""))
-    bad = {}
-    for s in chosen:
-        fit = fit_series(s, "dx")
-        if fit.status == "fit" and fit.slope < NON_CONVERGING_ORDER:
-            bad.setdefault((s.operator, s.formula, s.layout, s.path), []).append(fit.slope)
+            lines.append(f"- **{op}, {layout}**, fields {', '.join(sorted(fields))} (finest level, "
+                         f"{chosen[0].region} {chosen[0].norm}): formula {text}.{kernel_text}"
+                         + (f" Median observed order against dx: {order_text}." if order_text else ""))
     if bad:
-        lines.append(f"- **Does not converge** (least-squares order against dx below "
+        lines.append(f"- **Does not converge** on those fields (least-squares order against dx below "
                      f"{NON_CONVERGING_ORDER}, i.e. a plateau or growth), by operator, formula, layout, "
                      f"path — number of series and their median order:")
         for (op, f, layout, path), slopes in sorted(bad.items()):
-            total = sum(1 for s in chosen if (s.operator, s.formula, s.layout, s.path) == (op, f, layout, path))
+            total = sum(1 for s in chosen if (s.operator, s.formula, s.layout, s.path) == (op, f, layout, path)
+                        and s.field in order_fields([t for t in chosen if t.operator == op and t.layout == layout]))
             lines.append(f"  - {op} `{f}` on {layout}, {path}: {len(slopes)} of {total} series, "
                          f"median order {median(slopes):.2f}")
     return lines

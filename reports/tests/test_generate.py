@@ -125,12 +125,15 @@ class GenerateFromSynthetic(unittest.TestCase):
         # corrected has the smallest amplitude and the largest power: it must win every comparison.
         guide = self.md.split("## Which formula and kernel to use when", 1)[1].split("## Appendix", 1)[0]
         line = next(l for l in guide.splitlines() if l.startswith("- **gradient, lattice**"))
-        # per layout: 5 fields x 2 kernels x 3 paths comparisons; on the 2 constants difference
-        # and corrected are both exact (a tie, not a win)
-        n = len(synthetic.GRADIENT_FIELDS) * len(synthetic.KERNEL_OFFSET) * len(synthetic.PATH_OFFSET)
-        exact = 2 * len(synthetic.KERNEL_OFFSET) * len(synthetic.PATH_OFFSET)
-        self.assertIn(f"formula `corrected` has the smallest error in {n - exact} of {n} comparable cases, "
-                      f"exact together with another in {exact}", line)
+        # ranked on the fields no formula is exact on (not the constants): per layout
+        # 3 fields x 2 kernels x 3 paths comparisons, all won by corrected
+        fields = [f for f in synthetic.GRADIENT_FIELDS if not f.startswith("constant")]
+        n = len(fields) * len(synthetic.KERNEL_OFFSET) * len(synthetic.PATH_OFFSET)
+        self.assertIn(f"fields {', '.join(sorted(fields))} (finest level, interior l2): formula `corrected` "
+                      f"has the smallest error in {n} of {n} comparable cases (", line)
+        line = next(l for l in guide.splitlines() if l.startswith("- **gradient, exact**"))
+        self.assertIn("`corrected` on constant C=1, constant C=10; `difference` on constant C=1, constant C=10.",
+                      line)
         line = next(l for l in guide.splitlines() if l.startswith("- **laplacian, jittered**"))
         self.assertIn("formula `difference`", line)
         # symmetric on jittered fixed-h has order 0.5 - 0.3 - 0.4 (+0.1) < 0.25: does not converge.
