@@ -41,6 +41,24 @@ def by_stage(latest_map):
     return stages
 
 
+# Counters holding a memory size in bytes (benchmarks/support/heap_meter.hpp's peak).
+MEMORY_COUNTERS = ("peak_heap_bytes",)
+
+
+def memory_by_stage(latest_map):
+    """stage -> variant -> sorted [(N, peak bytes)] where a benchmark reports its peak memory."""
+    stages = {}
+    for m, _ in latest_map.values():
+        value = next((m.counters[k] for k in MEMORY_COUNTERS if k in m.counters), None)
+        if m.n is None or value is None or value <= 0:
+            continue
+        stages.setdefault(m.stage, {}).setdefault(m.variant, []).append((m.n, value))
+    for variants in stages.values():
+        for pts in variants.values():
+            pts.sort()
+    return stages
+
+
 def exponents(stages):
     """[(stage, variant, exponent, n_points, N_min, N_max)]: slope of log time against log N."""
     out = []

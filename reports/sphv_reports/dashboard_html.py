@@ -103,6 +103,20 @@ def render(runs, command):
     sections.append("<h2>Time against N, per stage (latest measurement of each benchmark)</h2>"
                     f'<div class="charts">{"".join(divs)}</div>')
 
+    memory = ba.memory_by_stage(latest_map)
+    if memory:
+        divs = []
+        for stage in sorted(memory):
+            key = f"memory-{stage}"
+            charts[key] = {"title": f"{stage}: peak memory against N", "xlabel": "N (particles or unknowns)",
+                           "ylabel": "peak heap (MB)", "xlog": True, "ylog": True,
+                           "series": [{"name": v, "points": [[n, b / 1e6] for n, b in pts]}
+                                      for v, pts in sorted(memory[stage].items())]}
+            divs.append(f'<div class="chart" data-chart="{_e(key)}"></div>')
+        sections.append("<h2>Peak memory against N</h2><p class='note'>The peak heap each benchmark "
+                        "reports (counter peak_heap_bytes), latest measurement.</p>"
+                        f'<div class="charts">{"".join(divs)}</div>')
+
     exps = ba.exponents(stages)
     sections.append("<h2>Scaling exponents</h2><p class='note'>Least-squares slope of log(time) against "
                     "log(N) over the latest measurements: 1 is linear scaling, 2 quadratic (brute force).</p>"

@@ -173,6 +173,7 @@ def benchmark_run(date, slowdown=None, commit="abc123"):
                 e = {"name": f"{name}/{n}/real_time", "run_name": f"{name}/{n}/real_time",
                      "run_type": "iteration", "repetitions": 2, "repetition_index": rep, "threads": 1,
                      "iterations": 10, "real_time": t * factor, "cpu_time": t * factor, "time_unit": "ns"}
+                e["peak_heap_bytes"] = 100.0 * n          # 100 B per particle
                 if name.startswith("Gradient"):
                     e["bytes/s"] = OPERATOR_GBPS * 1e9    # as benchmarks/bench_operators.cpp counts
                     e["pair_model_bytes/s"] = 10 * OPERATOR_GBPS * 1e9

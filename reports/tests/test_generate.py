@@ -171,6 +171,10 @@ class GenerateFromSynthetic(unittest.TestCase):
         self.assertIsNone(re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", self.html))
         data = re.search(r'<script id="dashboard-data" type="application/json">(.*?)</script>', self.html, re.S)
         charts = json.loads(data.group(1))["charts"]
+        memory = charts["memory-NeighborSearch"]["series"]
+        self.assertEqual(sorted(x["name"] for x in memory), ["brute-force", "cell-list", "nanoflann"])
+        for line in memory:
+            self.assertEqual(line["points"], [[n, 100.0 * n / 1e6] for n in synthetic.BENCH_SIZES])
         page = self.html.split("<script", 1)[0]
         self.assertEqual(len(re.findall(r'<div class="chart" data-chart=', page)), len(charts))
 
