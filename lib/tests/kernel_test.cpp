@@ -1,0 +1,227 @@
+// Kernel tests (method.md §2), each check of kernel_checks.hpp run on every
+// kernel in 2D and 3D, and once against a deliberately broken kernel to show
+// that it can fail.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "kernel_checks.hpp"
+
+namespace sphv::test {
+namespace {
+
+/// Support radii of the tests: not 1, so h-scaling errors show.
+constexpr double kH2 = 0.37, kH3 = 1.9;
+
+class KernelCheck : public ::testing::TestWithParam<KernelType> {
+ protected:
+  RadialKernel<2> k2() const { return radial(Kernel<2>(GetParam(), kH2)); }
+  RadialKernel<3> k3() const { return radial(Kernel<3>(GetParam(), kH3)); }
+  bool gaussian() const { return GetParam() == KernelType::Gaussian; }
+};
+
+TEST_P(KernelCheck, IntegratesToOne) {
+  EXPECT_TRUE(integrates_to_one(k2()));
+  EXPECT_TRUE(integrates_to_one(k3()));
+}
+
+TEST_P(KernelCheck, SupportEdge) {
+  if (gaussian()) {
+    // The truncated Gaussian is the one kernel that does not vanish at its
+    // edge (W(h-) = sigma e^-9 ~ 1.2e-4 sigma): check the documented values.
+    EXPECT_TRUE(gaussian_edge_values(k2(), kernel_sigma(GetParam(), 2, kH2)));
+    EXPECT_TRUE(gaussian_edge_values(k3(), kernel_sigma(GetParam(), 3, kH3)));
+    EXPECT_FALSE(vanishes_at_edge(k2()));
+  } else {
+    EXPECT_TRUE(vanishes_at_edge(k2()));
+    EXPECT_TRUE(vanishes_at_edge(k3()));
+  }
+}
+
+TEST_P(KernelCheck, FirstDerivativeMatchesFiniteDifferences) {
+  EXPECT_TRUE(dW_matches_fd(k2()));
+  EXPECT_TRUE(dW_matches_fd(k3()));
+}
+
+TEST_P(KernelCheck, SecondDerivativeMatchesFiniteDifferences) {
+  EXPECT_TRUE(d2W_matches_fd(k2()));
+  EXPECT_TRUE(d2W_matches_fd(k3()));
+}
+
+TEST_P(KernelCheck, GradientMatchesFiniteDifferences) {
+  EXPECT_TRUE(gradW_matches_fd(k2()));
+  EXPECT_TRUE(gradW_matches_fd(k3()));
+}
+
+TEST_P(KernelCheck, LaplacianMatchesFiniteDifferences) {
+  EXPECT_TRUE(lapW_matches_fd(k2()));
+  EXPECT_TRUE(lapW_matches_fd(k3()));
+}
+
+TEST_P(KernelCheck, GradientIsOddAndRadial) {
+  EXPECT_TRUE(gradW_is_odd_and_radial(k2()));
+  EXPECT_TRUE(gradW_is_odd_and_radial(k3()));
+}
+
+TEST_P(KernelCheck, DerivativeOverRHasItsLimit) {
+  const bool finite = GetParam() != KernelType::Spiky;
+  EXPECT_TRUE(dW_over_r_consistent(k2(), finite));
+  EXPECT_TRUE(dW_over_r_consistent(k3(), finite));
+}
+
+TEST_P(KernelCheck, RadiiCoexistAndScale) {
+  EXPECT_TRUE(scales_with_h(radial(Kernel<2>(GetParam(), 1.0)), k2()));
+  EXPECT_TRUE(scales_with_h(radial(Kernel<3>(GetParam(), 1.0)), k3()));
+}
+
+TEST_P(KernelCheck, NameRoundTrip) {
+  EXPECT_EQ(parse_kernel(kernel_name(GetParam())), GetParam());
+  EXPECT_FALSE(kernel_description(GetParam()).empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(AllKernels, KernelCheck, ::testing::ValuesIn(kAllKernels),
+                         [](const auto& info) {
+                           std::string n(kernel_name(info.param));
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
+TEST(KernelPoly6, ClosedFormsOfMethodMd) {
+  EXPECT_TRUE(poly6_closed_forms(radial(Kernel<2>(KernelType::Poly6, kH2))));
+  EXPECT_TRUE(poly6_closed_forms(radial(Kernel<3>(KernelType::Poly6, kH3))));
+}
+
+TEST(KernelPoly6, LaplacianChangesSignAtHOverSqrt3) {
+  // method.md §2 pitfall: poly6's lap W vanishes at r = h / sqrt(3) in 2D.
+  const Kernel<2> k(KernelType::Poly6, kH2);
+  EXPECT_LT(k.lapW(0.99 * kH2 / std::sqrt(3.0)), 0.0);
+  EXPECT_GT(k.lapW(1.01 * kH2 / std::sqrt(3.0)), 0.0);
+}
+
+TEST(KernelConstruction, RejectsBadRadius) {
+  EXPECT_THROW(Kernel<2>(KernelType::Poly6, 0.0), std::invalid_argument);
+  EXPECT_THROW(Kernel<3>(KernelType::Cubic, -1.0), std::invalid_argument);
+  EXPECT_THROW(Kernel<2>(KernelType::Cubic, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(Kernel<2>(KernelType::Cubic, INFINITY), std::invalid_argument);
+  EXPECT_FALSE(parse_kernel("poly-6"));
+}
+
+// ---- every check against a deliberately broken kernel ------------------
+// Each broken kernel is a real kernel with one classic mistake; the check
+// aimed at that mistake must report a failure.
+
+template <int D>
+RadialKernel<D> good(KernelType t, double h = 0.8) {
+  return radial(Kernel<D>(t, h));
+}
+
+TEST(KernelBroken, WrongConstantFailsNormalisation) {
+  // The quintic 3D constant 3/(359 pi h^3) found in some codes (Monaghan's h
+  // = support/3) is 360/359 too large in the support convention: method.md §2.
+  auto k = good<3>(KernelType::Quintic);
+  auto W = k.W;
+  k.W = [W](double r) { return 360.0 / 359.0 * W(r); };
+  EXPECT_FALSE(integrates_to_one(k));
+  auto k2 = good<2>(KernelType::WendlandC2);
+  auto W2 = k2.W;
+  k2.W = [W2](double r) { return (1.0 + 1e-8) * W2(r); };  // even a 1e-8 slip shows
+  EXPECT_FALSE(integrates_to_one(k2));
+}
+
+TEST(KernelBroken, NonVanishingEdgeFailsEdgeCheck) {
+  auto k = good<2>(KernelType::Cubic);
+  auto W = k.W;
+  const double h = k.h, w0 = k.W(0.0);
+  k.W = [W, h, w0](double r) { return r < h ? W(r) + 1e-6 * w0 : 0.0; };
+  EXPECT_FALSE(vanishes_at_edge(k));
+  auto d = good<3>(KernelType::WendlandC4);  // a derivative that misses (1 - q)
+  const double sigma = kernel_sigma(KernelType::WendlandC4, 3, d.h);
+  d.dW = [sigma, h = d.h](double r) { return r < h ? -sigma / h * (1.0 - r / h) * 1e-3 : 0.0; };
+  EXPECT_FALSE(vanishes_at_edge(d));
+}
+
+TEST(KernelBroken, WrongGaussianConstantFailsGaussianEdgeCheck) {
+  const double h = 0.8;
+  auto k = good<2>(KernelType::Gaussian, h);
+  auto W = k.W;
+  k.W = [W](double r) { return 1.001 * W(r); };
+  EXPECT_FALSE(gaussian_edge_values(k, kernel_sigma(KernelType::Gaussian, 2, h)));
+  auto u = good<2>(KernelType::Gaussian, h);  // not truncated at r = h
+  const double sigma = kernel_sigma(KernelType::Gaussian, 2, h);
+  u.W = [sigma, h](double r) { return sigma * std::exp(-9.0 * r * r / (h * h)); };
+  EXPECT_FALSE(gaussian_edge_values(u, sigma));
+}
+
+TEST(KernelBroken, WrongFirstDerivativeFailsFiniteDifferences) {
+  auto k = good<2>(KernelType::Poly6);
+  auto dW = k.dW;
+  k.dW = [dW](double r) { return 1.01 * dW(r); };
+  EXPECT_FALSE(dW_matches_fd(k));
+}
+
+TEST(KernelBroken, WrongSecondDerivativeFailsFiniteDifferences) {
+  // Quintic's W'' with the third bracket's coefficient 15 typed as 16.
+  auto k = good<3>(KernelType::Quintic);
+  auto d2W = k.d2W;
+  const double h = k.h, s2 = kernel_sigma(KernelType::Quintic, 3, h) / (h * h);
+  k.d2W = [d2W, h, s2](double r) {
+    const double a = 1.0 - 3.0 * r / h;
+    return d2W(r) + (a > 0.0 ? 180.0 * s2 * a * a * a : 0.0);
+  };
+  EXPECT_FALSE(d2W_matches_fd(k));
+}
+
+TEST(KernelBroken, GradientMissingAFactorQFailsFiniteDifferences) {
+  // The SPlisHSPlasH-style slip of style.md: a gradient lacking a factor q.
+  auto k = good<3>(KernelType::WendlandC2);
+  auto g = k.gradW;
+  const double h = k.h;
+  k.gradW = [g, h](const Vec<3>& x) { return Vec<3>(g(x) * h / std::max(x.norm(), 1e-300)); };
+  EXPECT_FALSE(gradW_matches_fd(k));
+}
+
+TEST(KernelBroken, LaplacianWithWrongDimensionFactorFailsFiniteDifferences) {
+  auto k = good<3>(KernelType::Cubic);
+  k.lapW = [d2W = k.d2W, dWr = k.dW_over_r](double r) { return d2W(r) + 1.0 * dWr(r); };  // (D-2), not (D-1)
+  EXPECT_FALSE(lapW_matches_fd(k));
+  auto k2 = good<2>(KernelType::Poly6);
+  k2.lapW = [d2W = k2.d2W, dWr = k2.dW_over_r](double r) { return d2W(r) + 2.0 * dWr(r); };  // 3D factor in 2D
+  EXPECT_FALSE(lapW_matches_fd(k2));
+}
+
+TEST(KernelBroken, AsymmetricGradientFailsSymmetry) {
+  auto k = good<2>(KernelType::Spiky);
+  auto g = k.gradW;
+  k.gradW = [g](const Vec<2>& x) { return Vec<2>(g(x) + Vec<2>(1e-9 * g(x).norm(), 0.0)); };
+  EXPECT_FALSE(gradW_is_odd_and_radial(k));
+}
+
+TEST(KernelBroken, WrongLimitAtZeroFailsDerivativeOverR) {
+  auto k = good<2>(KernelType::Quintic);
+  auto f = k.dW_over_r;
+  k.dW_over_r = [f](double r) { return r == 0.0 ? 0.0 : f(r); };  // "W'/r = 0 at r = 0"
+  EXPECT_FALSE(dW_over_r_consistent(k, true));
+}
+
+TEST(KernelBroken, WrongScalingFailsRadiusCheck) {
+  auto k = good<3>(KernelType::Cubic, 0.5);
+  auto W = k.W;
+  k.W = [W](double r) { return 0.5 * 0.5 * W(r) / 0.25; };  // fine: identity
+  EXPECT_TRUE(scales_with_h(good<3>(KernelType::Cubic, 1.0), k));
+  k.W = [W](double r) { return 0.5 * W(r); };  // h^(D-1) instead of h^D
+  EXPECT_FALSE(scales_with_h(good<3>(KernelType::Cubic, 1.0), k));
+}
+
+TEST(KernelBroken, Poly6With2DConstantIn3DFailsClosedForms) {
+  auto k = good<3>(KernelType::Poly6);
+  const double h = k.h, c2 = kernel_sigma(KernelType::Poly6, 2, h) / h;  // 4/(pi h^9)
+  k.gradW = [h, c2](const Vec<3>& x) {
+    const double a = h * h - x.squaredNorm();
+    return Vec<3>(-6.0 * c2 * a * a * x);
+  };
+  EXPECT_FALSE(poly6_closed_forms(k));
+}
+
+}  // namespace
+}  // namespace sphv::test
