@@ -35,8 +35,15 @@ void run_assembly(benchmark::State& state, LaplacianFormula lap, bool with_setup
     update_density(ps, nl, p.W);
     return assemble_projection(lap, Discretization<D>(ps, nl, p.W), ws);
   };
-  ProjectionSystem sys;
-  const double peak = peak_extra_heap_bytes([&] { sys = once(); });
+  // Only the figures are kept: assigning the system to an outer variable
+  // would copy the matrix (Eigen 3.4's SparseMatrix has no move constructor
+  // or move assignment) and double the measured peak.
+  double nonzeros = 0.0, bytes = 0.0;
+  const double peak = peak_extra_heap_bytes([&] {
+    const ProjectionSystem s = once();
+    nonzeros = static_cast<double>(s.A.nonZeros());
+    bytes = matrix_bytes(s.A);
+  });
   for (auto _ : state) {
     ProjectionSystem s = once();
     benchmark::DoNotOptimize(s.A.valuePtr());
@@ -46,8 +53,8 @@ void run_assembly(benchmark::State& state, LaplacianFormula lap, bool with_setup
   state.SetComplexityN(n);
   state.counters["rows/s"] = Counter(static_cast<double>(n), Counter::kIsIterationInvariantRate);
   state.counters["nonzeros/s"] =
-      Counter(static_cast<double>(sys.A.nonZeros()), Counter::kIsIterationInvariantRate);
-  state.counters["matrix_bytes"] = matrix_bytes(sys.A);
+      Counter(nonzeros, Counter::kIsIterationInvariantRate);
+  state.counters["matrix_bytes"] = bytes;
   state.counters["peak_heap_bytes"] = peak;
 }
 
