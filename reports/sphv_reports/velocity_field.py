@@ -19,6 +19,7 @@ from .errors import InputError  # noqa: E402
 BEFORE_COLUMNS = (("w_x", "w_y"), ("u", "v"), ("u_before", "v_before"), ("before_x", "before_y"))
 AFTER_COLUMNS = (("v_x", "v_y"), ("u_after", "v_after"), ("after_x", "after_y"))
 FIG_DPI = 110
+ARROW_SPACINGS = 0.9
 FONT_SIZE = 11
 
 
@@ -75,7 +76,7 @@ def _quiver(ax, data, which, title, scale):
     by = [y for y, f in zip(data["y"], data["fluid"]) if not f]
     if bx:
         ax.scatter(bx, by, s=6, color="0.7", label="boundary particles")
-    ax.scatter(fx, fy, s=4, color="0.2", label="fluid particles")
+    ax.scatter(fx, fy, s=5, color="0.2", label="fluid particles")
     speeds = [math.hypot(*v) for v in vel]
     q = ax.quiver(fx, fy, [v[0] for v in vel], [v[1] for v in vel], speeds, cmap="viridis",
                   angles="xy", scale_units="xy", scale=scale, width=0.004)
@@ -86,21 +87,28 @@ def _quiver(ax, data, which, title, scale):
     return q
 
 
+def _spacing(data):
+    """The particle spacing: the median gap between distinct fluid x coordinates."""
+    xs = sorted({round(x, 12) for x, f in zip(data["x"], data["fluid"]) if f})
+    gaps = sorted(b - a for a, b in zip(xs, xs[1:]) if b - a > 0)
+    return gaps[len(gaps) // 2] if gaps else 1.0
+
+
 def quiver_figure(data, path_png):
     """Before/after quiver plots side by side, arrows scaled alike so they compare."""
     plt.rcParams.update({"font.size": FONT_SIZE})
-    fig, axes = plt.subplots(1, 2, figsize=(13, 6.2))
+    fig, axes = plt.subplots(1, 2, figsize=(13, 6.2), layout="constrained")
     vmax = max(max(math.hypot(*v) for v in data["before"]), max(math.hypot(*v) for v in data["after"]))
-    xs = data["x"]
-    spacing = (max(xs) - min(xs)) / max(1.0, math.sqrt(len(xs)) - 1)
-    # One arrow of the largest speed spans about two particle spacings.
-    scale = vmax / (2.0 * spacing) if vmax > 0 and spacing > 0 else 1.0
-    _quiver(axes[0], data, "before", "before projection: w (input)", scale)
+    spacing = _spacing(data)
+    # An arrow of the largest speed spans ARROW_SPACINGS particle spacings.
+    scale = vmax / (ARROW_SPACINGS * spacing) if vmax > 0 and spacing > 0 else 1.0
+    q0 = _quiver(axes[0], data, "before", "before projection: w (input)", scale)
     q = _quiver(axes[1], data, "after", "after projection: v = w − ∇q", scale)
     q.set_clim(0, vmax)
     cbar = fig.colorbar(q, ax=list(axes), shrink=0.85)
+    q0.set_clim(0, vmax)  # one colour scale for both panels
     cbar.set_label("speed |velocity| (length units / time unit)")
-    axes[0].legend(loc="upper left", fontsize=FONT_SIZE - 1)
+    axes[0].legend(loc="upper left", fontsize=FONT_SIZE - 1, markerscale=3)
     fig.suptitle("The thesis's case (paper Fig. 4–5): velocity field before and after the projection",
                  fontsize=FONT_SIZE + 2)
     fig.savefig(path_png, dpi=FIG_DPI, format="png")
@@ -112,7 +120,7 @@ def divergence_figure(data, path_png):
     if len(data["div_before"]) != len(data["x"]) or len(data["div_after"]) != len(data["x"]):
         return False
     plt.rcParams.update({"font.size": FONT_SIZE})
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5.8))
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5.8), layout="constrained")
     vmax = max(abs(v) for v in data["div_before"] + data["div_after"]) or 1.0
     for ax, key, title in ((axes[0], "div_before", "difference divergence before"),
                            (axes[1], "div_after", "difference divergence after")):
