@@ -39,3 +39,10 @@ install(TARGETS sphv_cli RUNTIME DESTINATION bin)
 if(SPHV_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# libFuzzer targets for the particle reader and the expression parser (clang;
+# preset `fuzz`, scripts/ci-hardening.sh).
+option(SPHV_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+if(SPHV_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -75,7 +75,10 @@ ParticleData<D> build(const Reader& rd, const std::map<std::string, std::size_t,
   ParticleData<D> out;
   if (has_vel) out.velocity.emplace();
   std::vector<std::size_t> line_of;
-  for (const auto& [line, cells] : rows) {
+  for (const auto& row : rows) {
+    // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+    const std::size_t line = row.first;
+    const auto& cells = row.second;
     auto cell = [&](const char* c) { return cells[col.find(c)->second]; };
     Vec<D> x;
     for (int k = 0; k < D; ++k) x[k] = rd.number(cell(axes[k]), axes[k], line);

@@ -13,6 +13,7 @@
 #include <iostream>
 
 #include "cli/command.hpp"
+#include "sphv/atomic_file.hpp"
 
 namespace sphv::cli {
 
@@ -29,6 +30,8 @@ Registration::Registration(std::string name, Setup setup) {
 
 int main(int argc, char** argv) {
   using namespace sphv::cli;
+  // Ctrl-C / SIGTERM: remove temporary output files, exit 130 (143); no half-written output.
+  sphv::install_interrupt_cleanup("sphv: interrupted; unfinished output files removed\n");
   CLI::App app{
       "sphv: a verification suite for Smoothed Particle Hydrodynamics operators, the\n"
       "pure-SPH Helmholtz-Hodge projection and its solvers (Lin 2005; method.md).\n\n"

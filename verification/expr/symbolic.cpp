@@ -4,6 +4,7 @@
 // derived symbolically, never typed by hand). GiNaC is used only here.
 #include <ginac/ginac.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -26,6 +27,46 @@ const Symbols& symbols() {
   return s;
 }
 
+std::string text_of(const GiNaC::ex& e) {
+  std::ostringstream s;
+  s << e;
+  return s.str();
+}
+
+// Largest size (bits, about log2 of the result) of an exact constant power
+// that GiNaC may compute. Found by fuzzing (verification/fuzz, "2^21e13*x"
+// hung in CLN's big-integer power): GiNaC evaluates numeric^numeric exactly,
+// so a short expression could ask for a number with 10^13 digits. 2^65536 is
+// far outside double's range (2^1024) and still costs microseconds; beyond it
+// the power is taken in double precision (what the evaluator computes anyway)
+// and refused if it overflows.
+constexpr double kMaxExactPowerBits = 65536.0;
+
+GiNaC::ex checked_pow(const GiNaC::ex& base, const GiNaC::ex& exponent) {
+  // Refused here, not by GiNaC: its pow() leaks the half-built power object
+  // when it throws for these (found by the fuzzer under LeakSanitizer).
+  if (base.is_zero() && GiNaC::is_a<GiNaC::numeric>(exponent) &&
+      !GiNaC::ex_to<GiNaC::numeric>(exponent).is_positive())
+    throw std::domain_error("0^" + text_of(exponent) + " is undefined");
+  if (GiNaC::is_a<GiNaC::numeric>(base) && GiNaC::is_a<GiNaC::numeric>(exponent)) {
+    const GiNaC::numeric b = GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(base));
+    const GiNaC::numeric x = GiNaC::ex_to<GiNaC::numeric>(exponent);
+    if (b.is_rational() && x.is_real()) {
+      // floor(log2) of numerator and denominator: 0 for |b| = 1 (cheap at any exponent).
+      const double log2b = static_cast<double>(
+          std::max(b.numer().int_length(), b.denom().int_length()) - 1);
+      if (log2b * std::abs(x.to_double()) > kMaxExactPowerBits) {
+        const double v = std::pow(GiNaC::ex_to<GiNaC::numeric>(base).to_double(), x.to_double());
+        if (!std::isfinite(v))
+          throw std::range_error("constant " + text_of(base) + "^" + text_of(exponent) +
+                                 " is outside the range of double");
+        return GiNaC::numeric(v);
+      }
+    }
+  }
+  return GiNaC::pow(base, exponent);
+}
+
 // "12.5e-3" -> 125 / 10^4, exactly.
 GiNaC::ex exact_number(const std::string& text) {
   std::string mantissa;
@@ -37,7 +78,15 @@ GiNaC::ex exact_number(const std::string& text) {
     if (c == '.') {
       fraction = true;
     } else if (c == 'e' || c == 'E') {
-      exponent += std::stol(text.substr(i + 1));
+      // Saturated: an exponent beyond any double (and std::stol's range) stays huge
+      // and is refused by checked_pow below, unless the mantissa is zero.
+      constexpr long kExponentLimit = 1000000000;
+      long e = 0;
+      std::size_t k = i + 1;
+      const bool negative = k < text.size() && text[k] == '-';
+      if (k < text.size() && (text[k] == '-' || text[k] == '+')) ++k;
+      for (; k < text.size(); ++k) e = std::min(kExponentLimit, e * 10 + (text[k] - '0'));
+      exponent += negative ? -e : e;
       break;
     } else {
       mantissa += c;
@@ -45,9 +94,9 @@ GiNaC::ex exact_number(const std::string& text) {
     }
   }
   const auto nz = mantissa.find_first_not_of('0');
-  mantissa = nz == std::string::npos ? "0" : mantissa.substr(nz);
-  const GiNaC::numeric m(mantissa.c_str());
-  return m * GiNaC::pow(GiNaC::numeric(10), GiNaC::numeric(exponent));
+  if (nz == std::string::npos) return GiNaC::ex(0);  // 0e999999999 is 0, not 0 * 10^999999999
+  const GiNaC::numeric m(mantissa.substr(nz).c_str());
+  return m * checked_pow(GiNaC::numeric(10), GiNaC::numeric(exponent));
 }
 
 GiNaC::ex to_ginac(const NodePtr& n) {
@@ -70,9 +119,9 @@ GiNaC::ex to_ginac(const NodePtr& n) {
     case Op::Multiply:
       return to_ginac(a[0]) * to_ginac(a[1]);
     case Op::Divide:
-      return to_ginac(a[0]) / to_ginac(a[1]);
+      return to_ginac(a[0]) * checked_pow(to_ginac(a[1]), -1);  // a / b, checked for b = 0
     case Op::Power:
-      return GiNaC::pow(to_ginac(a[0]), to_ginac(a[1]));
+      return checked_pow(to_ginac(a[0]), to_ginac(a[1]));
     case Op::Call: {
       const GiNaC::ex u = to_ginac(a[0]);
       switch (n->fn) {
@@ -93,12 +142,6 @@ GiNaC::ex to_ginac(const NodePtr& n) {
     }
   }
   throw std::logic_error("expression tree: unknown node");
-}
-
-std::string text_of(const GiNaC::ex& e) {
-  std::ostringstream s;
-  s << e;
-  return s.str();
 }
 
 std::string shortest_text(double v) {
