@@ -55,22 +55,23 @@ struct Reader {
 };
 
 template <int D>
-ParticleData<D> build(const Reader& rd, const std::map<std::string, std::size_t, std::less<>>& col,
+ParticleData<D> build(const Reader& rd, std::size_t header_line,
+                      const std::map<std::string, std::size_t, std::less<>>& col,
                       const std::vector<std::pair<std::size_t, std::vector<std::string_view>>>& rows) {
   auto has = [&](const char* c) { return col.count(c) > 0; };
   const char* axes[3] = {"x", "y", "z"};
   const char* normals[3] = {"nx", "ny", "nz"};
   const char* vels[3] = {"u", "v", "w"};
   for (const char* c : {"x", "y", "mass"})
-    if (!has(c)) rd.fail(1, std::string("missing required column '") + c + "'");
+    if (!has(c)) rd.fail(header_line, std::string("missing required column '") + c + "'");
   const bool has_normal = has("nx");
   if (has_normal)
     for (int k = 0; k < D; ++k)
-      if (!has(normals[k])) rd.fail(1, std::string("column 'nx' given without '") + normals[k] + "'");
+      if (!has(normals[k])) rd.fail(header_line, std::string("column 'nx' given without '") + normals[k] + "'");
   const bool has_vel = has("u") || has("v") || (D == 3 && has("w"));
   if (has_vel)
     for (int k = 0; k < D; ++k)
-      if (!has(vels[k])) rd.fail(1, std::string("velocity columns need '") + vels[k] + "'");
+      if (!has(vels[k])) rd.fail(header_line, std::string("velocity columns need '") + vels[k] + "'");
 
   ParticleData<D> out;
   if (has_vel) out.velocity.emplace();
@@ -172,10 +173,10 @@ AnyParticleData parse_particles(const std::string& text, const std::string& name
   }
   if (header_line == 0) rd.fail("empty file (no header row)");
   if (rows.empty()) rd.fail("no particles (only a header row)");
-  if (col.count("z")) return build<3>(rd, col, rows);
+  if (col.count("z")) return build<3>(rd, header_line, col, rows);
   if (col.count("nz") || col.count("w"))
     rd.fail(header_line, "columns 'nz' or 'w' need a 'z' column (3D)");
-  return build<2>(rd, col, rows);
+  return build<2>(rd, header_line, col, rows);
 }
 
 AnyParticleData read_particles(const std::filesystem::path& path) {
