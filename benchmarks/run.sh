@@ -88,5 +88,8 @@ if [[ "${SKIP_COMPLEXITY:-0}" != 1 ]]; then
       --benchmark_min_time=0.05
   done
 fi
-/usr/bin/python3 "$here/summarize.py" "$out"
+# One thread: CPU time is the work and survives other jobs' load (summarize.py).
+clock=real
+[[ "$threads" != 1 ]] || clock=cpu
+/usr/bin/python3 "$here/summarize.py" --clock "$clock" "$out"
 echo "run.sh: done in $((SECONDS - start)) s; JSON in $out"

@@ -9,10 +9,16 @@ Markdown. Every figure is computed here from the JSON; nothing is typed in.
 
 Scaling exponent p: least-squares slope of log(time) against log(N) over the
 sizes N >= FIT_MIN_N (smaller sizes measure OpenMP start-up, not the stage).
+
+Clock: --clock real (default) uses wall time, what 2 threads achieve on an
+otherwise idle machine. --clock cpu uses CPU time and rescales the rate
+counters (bytes/s, pairs/s) to it: on a run with ONE thread (OMP_NUM_THREADS=1,
+reference BLAS) CPU time is the work itself and stays right when other jobs
+load the machine, which wall time does not; run.sh picks it for 1-thread runs.
 """
+import argparse
 import json
 import math
-import sys
 from pathlib import Path
 
 FIT_MIN_N = 10_000       # sizes below this are overhead-dominated
@@ -48,9 +54,17 @@ def load(dirpath):
     return runs, contexts
 
 
+CLOCK = "real_time"  # or "cpu_time" (--clock cpu)
+
+
 def seconds(b):
     scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
-    return b["real_time"] * scale
+    return b[CLOCK] * scale
+
+
+def rate(b, key):
+    """A rate counter (per real second, UseRealTime) per second of CLOCK."""
+    return b[key] * b["real_time"] / b[CLOCK]
 
 
 def fit_exponent(points):
@@ -68,7 +82,7 @@ def main(dirpath):
     families = {}
     for (stage, variant, n), b in runs.items():
         families.setdefault((stage, variant), []).append((n, seconds(b)))
-    summary = {"context": contexts, "fit_min_n": FIT_MIN_N, "scaling_exponents": {},
+    summary = {"context": contexts, "clock": CLOCK, "fit_min_n": FIT_MIN_N, "scaling_exponents": {},
                "neighbors": [], "operators": [], "stream": [], "assembly": [], "solvers": []}
     for (stage, variant), pts in sorted(families.items()):
         p = fit_exponent(pts)
@@ -95,19 +109,19 @@ def main(dirpath):
     streams = sorted((n, b) for (s, v, n), b in runs.items() if s == "Stream")
     for n, b in streams:
         summary["stream"].append({"elements": n, "array_bytes": b["array_bytes"],
-                                  "bytes_per_s": b["bytes/s"]})
-    dram_bw = streams[-1][1]["bytes/s"] if streams else None
+                                  "bytes_per_s": rate(b, "bytes/s")})
+    dram_bw = rate(streams[-1][1], "bytes/s") if streams else None
     op_stages = tuple(f"{op}{dim}" for op in ("Density", "DensityGradient", "Gradient",
                                              "Laplacian", "Divergence") for dim in ("2D", "3D"))
     for (stage, variant, n), b in sorted(runs.items()):
         if stage not in op_stages or n != max(k[2] for k in runs if k[0] == stage):
             continue
         row = {"operator": f"{stage}/{variant}", "n": n, "time_s": seconds(b),
-               "bytes_per_call": b["bytes_per_call"], "bytes_per_s": b["bytes/s"],
-               "pair_model_bytes_per_s": b["pair_model_bytes/s"],
+               "bytes_per_call": b["bytes_per_call"], "bytes_per_s": rate(b, "bytes/s"),
+               "pair_model_bytes_per_s": rate(b, "pair_model_bytes/s"),
                "peak_heap_bytes": b["peak_heap_bytes"]}
         if dram_bw:
-            row["fraction_of_stream"] = b["bytes/s"] / dram_bw
+            row["fraction_of_stream"] = rate(b, "bytes/s") / dram_bw
             row["time_over_bandwidth_bound"] = seconds(b) / (b["bytes_per_call"] / dram_bw)
         summary["operators"].append(row)
 
@@ -158,6 +172,7 @@ def mb(x):
 
 def print_markdown(s, dram_bw):
     exps = s["scaling_exponents"]
+    print(f"\nTimes: {s['clock']} (median of the repetitions)")
     print("\n| stage | N | time | vs peer / bound | memory | exponent p (t ~ N^p) |")
     print("|---|---|---|---|---|---|")
     for r in s["neighbors"]:
@@ -192,6 +207,9 @@ def print_markdown(s, dram_bw):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit("usage: summarize.py REPORT_DIR")
-    main(sys.argv[1])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("dir", help="directory of bench_*.json (reports/benchmarks)")
+    ap.add_argument("--clock", choices=("real", "cpu"), default="real")
+    args = ap.parse_args()
+    CLOCK = args.clock + "_time"
+    main(args.dir)
