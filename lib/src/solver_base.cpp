@@ -38,7 +38,7 @@ struct Entry {
 const Entry kSolvers[] = {
     {"cgnr",
      "CG on the normal equations A^T A q = A^T b (CGLS form, unpreconditioned): the thesis's "
-     "choice. Least squares; default cap 10 N iterations.",
+     "choice. Least squares; default cap 50 N iterations.",
      detail::make_cgnr},
     {"gauss-seidel",
      "Gauss-Seidel sweeps on A q = b' (b projected onto range(A)). A is not diagonally "
@@ -110,9 +110,9 @@ std::unique_ptr<Solver> make_solver(std::string_view name, const SolverOptions& 
   throw std::invalid_argument("unknown solver '" + std::string(name) + "' (known: " + known + ")");
 }
 
-int detail::default_iterations(const Solver& s, Eigen::Index n) {
+int detail::default_iterations(const Solver& s, Eigen::Index n, int per_unknown) {
   if (s.options().max_iterations > 0) return s.options().max_iterations;
-  const long cap = std::max<long>(kMinDefaultIterations, kKrylovIterationsPerUnknown * static_cast<long>(n));
+  const long cap = std::max<long>(kMinDefaultIterations, per_unknown * static_cast<long>(n));
   return static_cast<int>(std::min<long>(cap, std::numeric_limits<int>::max()));
 }
 

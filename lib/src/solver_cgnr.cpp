@@ -24,7 +24,7 @@ class Cgnr final : public Solver {
 
   Outcome do_solve(const Eigen::VectorXd& b, Eigen::VectorXd& q, SolverReport& rep) override {
     const SparseMatrixR& A = *A_;
-    const int max_it = detail::default_iterations(*this, A.rows());
+    const int max_it = detail::default_iterations(*this, A.rows(), detail::kCgnrIterationsPerUnknown);
     const double tol = options().tolerance;
     const double b_norm = b.norm();
     Eigen::VectorXd r = b;  // q = 0
@@ -52,7 +52,19 @@ class Cgnr final : public Solver {
       rep.residual_history.push_back(r.norm() / b_norm);
       const double m = std::sqrt(gamma_new) / s0;
       rep.measure_history.push_back(m);
-      if (m <= tol) return out;
+      if (m <= tol) {
+        // The recurrence residual drifts from the true one (by ~1e-13 here):
+        // confirm with r = b - A q; if it misses, restart from the true
+        // residual (residual replacement) and go on.
+        r = b - A * q;
+        s = A.transpose() * r;
+        const double m_true = s.norm() / s0;
+        if (m_true <= tol) return out;
+        ++out.restarts;
+        p = s;
+        gamma = s.squaredNorm();
+        continue;
+      }
       if (!std::isfinite(m)) {
         out.status = SolverStatus::NumericalIssue;
         out.message = "CGNR produced a non-finite residual";
@@ -63,7 +75,8 @@ class Cgnr final : public Solver {
     }
     out.status = SolverStatus::NotConverged;
     out.message = "CGNR reached the iteration limit " + std::to_string(max_it) +
-                  " with normal residual " + std::to_string(rep.measure_history.back());
+                  " with normal residual " + std::to_string(rep.measure_history.back()) + " (" +
+                  std::to_string(out.restarts) + " residual replacements)";
     return out;
   }
 };

@@ -21,6 +21,9 @@ namespace {
 
 /// Refinement steps allowed after the first solve.
 constexpr int kMaxRefinementSteps = 5;
+/// A refinement step this small relative to q changes nothing that matters
+/// (the projection's accuracy target is 1e-6 relative).
+constexpr double kSettledStep = 1e-10;
 
 using ColMatrix = Eigen::SparseMatrix<double>;
 
@@ -75,7 +78,10 @@ class Cholmod final : public Solver {
       }
       q += dq;
       out.iterations = step;
-      if (record(q, rep) <= options().tolerance) return out;
+      // Stop when the measure meets the tolerance AND refinement has settled
+      // (the last correction is below kSettledStep of q): the measure alone
+      // is blind to q's near-null modes, where one step still corrects ~1e-6.
+      if (record(q, rep) <= options().tolerance && dq.norm() <= kSettledStep * q.norm()) return out;
       rhs = A.transpose() * (b - A * q);
     }
     out.status = SolverStatus::NotConverged;

@@ -22,12 +22,16 @@ std::unique_ptr<Solver> make_cg();
 /// which for these matrices exceeds N on small sets.
 inline constexpr int kKrylovIterationsPerUnknown = 10;
 inline constexpr int kMinDefaultIterations = 1000;
+/// CGNR's own default cap, kCgnrIterationsPerUnknown * N: in floating point
+/// CG loses orthogonality and needs ~20 N iterations on the thesis's case to
+/// reach a normal residual of 1e-12 (cond(A^T A) ~ 2e10).
+inline constexpr int kCgnrIterationsPerUnknown = 50;
 /// Default number of sweeps of the Gauss–Seidel methods.
 inline constexpr int kDefaultSweeps = 5000;
 /// An iteration whose measure grows beyond kDivergenceFactor times its
 /// initial value, or becomes non-finite, is reported as diverged.
 inline constexpr double kDivergenceFactor = 1e8;
 
-int default_iterations(const Solver& s, Eigen::Index n);
+int default_iterations(const Solver& s, Eigen::Index n, int per_unknown = kKrylovIterationsPerUnknown);
 
 }  // namespace sphv::detail

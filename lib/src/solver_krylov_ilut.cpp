@@ -2,8 +2,10 @@
 // range(A), solvers.hpp) with an incomplete LU (ILUT) preconditioner, from
 // Eigen (BiCGSTAB) and Eigen's unsupported module (GMRES). Beyond the thesis:
 // the standard choices for a non-symmetric sparse system. Eigen does not
-// expose their iterates, so residual_history holds the final value only.
+// expose their iterates, so residual_history holds one value per call
+// (the final one, and one per restart, see do_solve).
 #include <Eigen/IterativeLinearSolvers>
+#include <cmath>
 #include <unsupported/Eigen/IterativeSolvers>
 
 #include "solver_impl.hpp"
@@ -18,6 +20,8 @@ constexpr double kIlutDropTolerance = 1e-4;
 constexpr int kIlutFillFactor = 10;
 /// GMRES restart length (Saad's customary GMRES(30)).
 constexpr int kGmresRestart = 30;
+/// Restarts from the current iterate when Eigen's estimate and the true residual disagree.
+constexpr int kMaxRestarts = 5;
 
 template <class Method>
 class IlutKrylov final : public Solver {
@@ -48,16 +52,25 @@ class IlutKrylov final : public Solver {
 
   Outcome do_solve(const Eigen::VectorXd& b, Eigen::VectorXd& q, SolverReport& rep) override {
     method_->setTolerance(options().tolerance);
-    method_->setMaxIterations(detail::default_iterations(*this, b.size()));
-    q = method_->solve(b);
+    const int cap = detail::default_iterations(*this, b.size());
     Outcome out;
-    out.iterations = static_cast<int>(method_->iterations());
-    record(q, rep);
-    if (method_->info() != Eigen::Success) {
-      out.status = SolverStatus::NotConverged;
-      out.message = std::string(name_) + " stopped after " + std::to_string(out.iterations) +
-                    " iterations with estimated residual " + std::to_string(method_->error());
+    // Eigen's stopping test uses its own residual estimate, which can claim
+    // convergence the true residual does not show (GMRES at 1e-13): restart
+    // from the current iterate, up to kMaxRestarts times, until it does.
+    for (int restart = 0; restart <= kMaxRestarts && out.iterations < cap; ++restart) {
+      method_->setMaxIterations(cap - out.iterations);
+      q = method_->solveWithGuess(b, q);
+      out.iterations += static_cast<int>(method_->iterations());
+      const double m = record(q, rep);
+      if (m <= options().tolerance) return out;
+      if (method_->info() != Eigen::Success || !std::isfinite(m)) break;
+      out.restarts = restart + 1;
     }
+    out.status = SolverStatus::NotConverged;
+    out.message = std::string(name_) + " stopped after " + std::to_string(out.iterations) +
+                  " iterations and " + std::to_string(out.restarts) +
+                  " restarts with measured residual " + std::to_string(rep.measure_history.back()) +
+                  " (Eigen's estimate " + std::to_string(method_->error()) + ")";
     return out;
   }
 

@@ -14,6 +14,9 @@ namespace sphv {
 namespace {
 
 constexpr int kMaxRefinementSteps = 5;
+/// A refinement step this small relative to q changes nothing that matters
+/// (the projection's accuracy target is 1e-6 relative).
+constexpr double kSettledStep = 1e-10;
 
 using SpqrMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
 
@@ -53,7 +56,10 @@ class Spqr final : public Solver {
       }
       q += dq;
       out.iterations = step;
-      if (record(q, rep) <= options().tolerance) return out;
+      // Stop when the measure meets the tolerance AND refinement has settled
+      // (the last correction is below kSettledStep of q): the measure alone
+      // is blind to q's near-null modes, where one step still corrects ~1e-6.
+      if (record(q, rep) <= options().tolerance && dq.norm() <= kSettledStep * q.norm()) return out;
       r = b - A * q;
     }
     out.status = SolverStatus::NotConverged;

@@ -56,8 +56,14 @@ enum class ConvergenceMeasure {
 };
 std::string_view measure_name(ConvergenceMeasure m);
 
-/// Default tolerance on the convergence measure.
-inline constexpr double kDefaultSolverTolerance = 1e-10;
+/// Default tolerance on the convergence measure. The near-null modes of A
+/// (smallest non-zero singular value ~1e-5 of the largest on the thesis's
+/// case) make q sensitive: with the normal-equation measure q's error can be
+/// cond(A)^2 times the measure. On the thesis's case CGNR stopped at 1e-8
+/// differs from the least-squares q by 25-50% (v by 1-2%), at 1e-12 by
+/// 1.5e-6, at 1e-13 by 5e-8: 1e-13 is what the 1e-6 agreement of issue #4
+/// needs, and every least-squares solver reaches it (CGNR in ~20 N iterations).
+inline constexpr double kDefaultSolverTolerance = 1e-13;
 
 struct SolverOptions {
   double tolerance = kDefaultSolverTolerance;
@@ -118,6 +124,7 @@ class Solver {
     SolverStatus status = SolverStatus::Success;
     std::string message;
     int iterations = 0;
+    int restarts = 0;  ///< residual replacements (cgnr)
   };
   /// Sets r.status (and r.message) to refuse a matrix; may add r.memory_bytes.
   virtual void do_compute(const SparseMatrixR& A, SolverReport& r) = 0;
