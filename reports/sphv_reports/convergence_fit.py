@@ -46,7 +46,15 @@ def least_squares_slope(x, y):
 
 
 def fit_series(series, variable="dx"):
-    """The observed order of a series against dx or h (error ~ variable^slope)."""
+    """The observed order of a series against dx or h (error ~ variable^slope), computed once
+    per series and variable (the report asks for the same fit from many tables)."""
+    cache = series.__dict__.setdefault("_fit_cache", {})
+    if variable not in cache:
+        cache[variable] = _fit(series, variable)
+    return cache[variable]
+
+
+def _fit(series, variable):
     errors = series.column("error")
     xs = series.column(variable)
     finest = errors[-1] if errors else math.nan

@@ -108,7 +108,7 @@ def guide_lines(series):
     lines = []
     chosen = _preferred(series)
     operators = sorted({s.operator for s in chosen})
-    bad = {}
+    bad, fields_of = {}, {}
     for op in operators:
         op_series = [s for s in chosen if s.operator == op]
         exact_line = _exactness_line(op, op_series)
@@ -116,7 +116,7 @@ def guide_lines(series):
             lines.append(exact_line)
         for layout in sorted({s.layout for s in op_series}):
             subset = [s for s in op_series if s.layout == layout]
-            fields = order_fields(subset)
+            fields = fields_of[(op, layout)] = order_fields(subset)
             subset = [s for s in subset if s.field in fields]
             rows = _finest_rows(subset)
             formulas = rank(rows, "formula")
@@ -146,7 +146,7 @@ def guide_lines(series):
                      f"path — number of series and their median order:")
         for (op, f, layout, path), slopes in sorted(bad.items()):
             total = sum(1 for s in chosen if (s.operator, s.formula, s.layout, s.path) == (op, f, layout, path)
-                        and s.field in order_fields([t for t in chosen if t.operator == op and t.layout == layout]))
+                        and s.field in fields_of[(op, layout)])
             lines.append(f"  - {op} `{f}` on {layout}, {path}: {len(slopes)} of {total} series, "
                          f"median order {median(slopes):.2f}")
     return lines
