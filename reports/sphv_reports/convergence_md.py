@@ -187,15 +187,19 @@ def _velocity_section(path, stage, out_dir):
     data = velocity_field.load(path)
     quiver = os.path.join(out_dir, "figures", "velocity-thesis-case.png")
     velocity_field.quiver_figure(data, stage.temp_path_for(quiver))
-    out += [f"From `{os.path.basename(path)}` ({sum(data['fluid'])} fluid particles, "
-            f"{len(data['x']) - sum(data['fluid'])} boundary particles).", "",
+    origin = (" The velocity before is reconstructed as w = v + ∇q (exact: v = w − ∇q on every "
+              "particle)." if data["before_from_gradq"] else "")
+    counts = (f"{sum(data['fluid'])} fluid particles, {len(data['x']) - sum(data['fluid'])} boundary "
+              "particles" if data["has_kind"] else f"{len(data['x'])} particles")
+    out += [f"From `{os.path.basename(path)}` ({counts}).{origin}", "",
             "![velocity before and after](figures/velocity-thesis-case.png)", ""]
     divergence = os.path.join(out_dir, "figures", "divergence-thesis-case.png")
     tmp = stage.temp_path_for(divergence)
     if velocity_field.divergence_figure(data, tmp):
         numbers = velocity_field.summary(data)
         out += ["![divergence before and after](figures/divergence-thesis-case.png)", "",
-                "| over fluid particles | max \\|∇·\\| | rms ∇· |", "|---|---|---|"]
+                f"| over {'fluid particles' if data['has_kind'] else 'all particles (no kind column)'} "
+                "| max \\|∇·\\| | rms ∇· |", "|---|---|---|"]
         for key, label in (("div_before", "before (w)"), ("div_after", "after (v)")):
             if key in numbers:
                 out.append(f"| {label} | {numbers[key][0]:.3g} | {numbers[key][1]:.3g} |")

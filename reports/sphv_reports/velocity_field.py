@@ -1,8 +1,10 @@
 """The thesis case's velocity field before and after the projection (the paper's
 Fig. 4-5), as quiver plots, and its divergence before and after as maps.
 
-Input: a per-particle CSV with positions `x, y`, the velocity before the
-projection (`w_x, w_y`, or `u, v`), after it (`v_x, v_y`), and optionally
+Input: a per-particle CSV with positions `x, y`, the velocity after the
+projection (`v_x, v_y`), the velocity before it (`w_x, w_y` or `u, v`; or,
+as `sphv project --out` writes, `gradq_x, gradq_y`, from which w = v + ∇q,
+exact because v = w − ∇q on every particle, interfaces.md), and optionally
 `kind` (fluid/boundary or 0/1), `div_before`, `div_after`. Lines starting
 with `#` are comments.
 """
@@ -40,21 +42,27 @@ def load(path):
     reader = csv.DictReader(lines)
     header = reader.fieldnames or []
     before, after = _pair(header, BEFORE_COLUMNS), _pair(header, AFTER_COLUMNS)
-    if "x" not in header or "y" not in header or before is None or after is None:
-        raise InputError(f"{path}: a velocity-field CSV needs x, y, the velocity before "
-                         f"(w_x, w_y or u, v) and after (v_x, v_y); header is {header}")
-    data = {"x": [], "y": [], "before": [], "after": [], "fluid": [], "div_before": [], "div_after": []}
+    gradq = _pair(header, (("gradq_x", "gradq_y"),))
+    if "x" not in header or "y" not in header or after is None or (before is None and gradq is None):
+        raise InputError(f"{path}: a velocity-field CSV needs x, y, the velocity after (v_x, v_y) and "
+                         f"before (w_x, w_y or u, v) or gradq_x, gradq_y; header is {header}")
+    data = {"x": [], "y": [], "before": [], "after": [], "fluid": [], "div_before": [], "div_after": [],
+            "has_kind": "kind" in header, "before_from_gradq": before is None}
     for line, raw in enumerate(reader, start=2):
         try:
-            vals = {c: float(raw[c]) for c in ("x", "y") + before + after}
+            vals = {c: float(raw[c]) for c in ("x", "y") + (before or gradq) + after}
         except (TypeError, ValueError):
             raise InputError(f"{path}: row {line}: a position or velocity is not a number") from None
         if not all(math.isfinite(v) for v in vals.values()):
             raise InputError(f"{path}: row {line}: a position or velocity is not finite")
         data["x"].append(vals["x"])
         data["y"].append(vals["y"])
-        data["before"].append((vals[before[0]], vals[before[1]]))
-        data["after"].append((vals[after[0]], vals[after[1]]))
+        v = (vals[after[0]], vals[after[1]])
+        if before:
+            data["before"].append((vals[before[0]], vals[before[1]]))
+        else:
+            data["before"].append((v[0] + vals[gradq[0]], v[1] + vals[gradq[1]]))
+        data["after"].append(v)
         kind = (raw.get("kind") or "fluid").strip()
         data["fluid"].append(kind in ("fluid", "0"))
         for c in ("div_before", "div_after"):
@@ -76,7 +84,8 @@ def _quiver(ax, data, which, title, scale):
     by = [y for y, f in zip(data["y"], data["fluid"]) if not f]
     if bx:
         ax.scatter(bx, by, s=6, color="0.7", label="boundary particles")
-    ax.scatter(fx, fy, s=5, color="0.2", label="fluid particles")
+    ax.scatter(fx, fy, s=5, color="0.2",
+               label="fluid particles" if data["has_kind"] else "particles (the CSV has no kind column)")
     speeds = [math.hypot(*v) for v in vel]
     q = ax.quiver(fx, fy, [v[0] for v in vel], [v[1] for v in vel], speeds, cmap="viridis",
                   angles="xy", scale_units="xy", scale=scale, width=0.004)
@@ -102,7 +111,8 @@ def quiver_figure(data, path_png):
     spacing = _spacing(data)
     # An arrow of the largest speed spans ARROW_SPACINGS particle spacings.
     scale = vmax / (ARROW_SPACINGS * spacing) if vmax > 0 and spacing > 0 else 1.0
-    q0 = _quiver(axes[0], data, "before", "before projection: w (input)", scale)
+    q0 = _quiver(axes[0], data, "before", "before projection: w (input)" +
+                 (" = v + ∇q" if data["before_from_gradq"] else ""), scale)
     q = _quiver(axes[1], data, "after", "after projection: v = w − ∇q", scale)
     q.set_clim(0, vmax)
     cbar = fig.colorbar(q, ax=list(axes), shrink=0.85)
@@ -126,7 +136,8 @@ def divergence_figure(data, path_png):
                            (axes[1], "div_after", "difference divergence after")):
         sc = ax.scatter(data["x"], data["y"], c=data[key], cmap="RdBu_r", vmin=-vmax, vmax=vmax, s=22)
         peak = max(abs(v) for v, f in zip(data[key], data["fluid"]) if f)
-        ax.set_title(f"{title} (max |·| on fluid {peak:.3g})", fontsize=FONT_SIZE + 1)
+        where = "fluid" if data["has_kind"] else "all particles"
+        ax.set_title(f"{title}\n(max |·| over {where}: {peak:.3g})", fontsize=FONT_SIZE + 1)
         ax.set_aspect("equal")
         ax.set_xlabel("x (length units)")
         ax.set_ylabel("y (length units)")
