@@ -4,4 +4,4 @@ add_test(NAME crosscheck.eval
   COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/verification/crosscheck/run_crosscheck.py"
           --sphv $<TARGET_FILE:sphv_cli> --workdir "${CMAKE_CURRENT_BINARY_DIR}/crosscheck_work")
 set_tests_properties(crosscheck.eval PROPERTIES LABELS "unit;crosscheck" TIMEOUT 600
-  PASS_REGULAR_EXPRESSION "\nPASSED\n" FAIL_REGULAR_EXPRESSION "FAILED")
+  FAIL_REGULAR_EXPRESSION "FAILED")

@@ -1,0 +1,14 @@
+# The installed package works downstream: `cmake --install` into a temporary
+# prefix, then a tiny project using find_package(sphv) and sphv::sphv is
+# configured, built and run (issue #2). Slow-ish (it compiles against Eigen),
+# still a few seconds.
+add_test(NAME package.consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_CURRENT_LIST_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
+    "-DGENERATOR=${CMAKE_GENERATOR}"
+    -DCXX=${CMAKE_CXX_COMPILER}
+    -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -P ${CMAKE_CURRENT_LIST_DIR}/consumer_check.cmake)
+set_tests_properties(package.consumer PROPERTIES LABELS unit TIMEOUT 600)
