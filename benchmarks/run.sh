@@ -19,6 +19,7 @@
 # Env:     REPETITIONS, MIN_TIME, OMP_NUM_THREADS, JOBS (build, default 2),
 #          SPHV_COMMIT (only for a tree exported without .git),
 #          FILTER (a --benchmark_filter regex for every binary),
+#          OUT (output directory, default reports/benchmarks),
 #          SKIP_COMPLEXITY=1, TIMEOUT (seconds per binary, default 900)
 # Compare two runs:  python3 /usr/share/benchmark/compare.py benchmarks OLD.json NEW.json
 set -euo pipefail
@@ -32,7 +33,7 @@ threads="${OMP_NUM_THREADS:-$(nproc)}"
 jobs="${JOBS:-2}"
 filter="${FILTER:-.}"
 timeout_s="${TIMEOUT:-900}"
-out="$root/reports/benchmarks"
+out="${OUT:-$root/reports/benchmarks}"
 binaries=(bench_neighbors bench_operators bench_assembly bench_solvers)
 
 die() { echo "run.sh: $*" >&2; exit 1; }
