@@ -265,7 +265,7 @@ Eigen::VectorXd Solver::solve(const Eigen::VectorXd& b) {
   if (out.status == SolverStatus::Success && !(report_.measured <= opt_.tolerance)) {
     out.status = SolverStatus::NotConverged;
     out.message += (out.message.empty() ? "" : "; ") + std::string("the solver stopped with measured ") +
-                   std::string(measure_name(measure())) + " = " + std::to_string(report_.measured) +
+                   std::string(measure_name(measure())) + " = " + detail::sci(report_.measured) +
                    " above the tolerance";
   }
   report_.status = out.status;

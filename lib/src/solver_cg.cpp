@@ -40,7 +40,7 @@ class Cg final : public Solver {
     if (asym > kSymmetryTolerance * scale) {
       r.status = SolverStatus::InvalidInput;
       r.message = "cg needs a symmetric matrix: max|a_ij - a_ji| / max|a_ij| = " +
-                  std::to_string(asym / scale) +
+                  detail::sci(asym / scale) +
                   " (A is symmetric only for Brookshaw rows, no boundary particles and one "
                   "volume m/rho for all particles; use cgnr, cholmod, spqr, bicgstab or gmres)";
       return;
@@ -67,7 +67,7 @@ class Cg final : public Solver {
       const double pMp = p.dot(Mp);
       if (!(pMp > 0.0)) {
         out.status = SolverStatus::NumericalIssue;
-        out.message = "CG breakdown: p^T (-A) p = " + std::to_string(pMp) +
+        out.message = "CG breakdown: p^T (-A) p = " + detail::sci(pMp) +
                       " <= 0 at iteration " + std::to_string(k + 1) + " (-A is not positive semidefinite)";
         return out;
       }

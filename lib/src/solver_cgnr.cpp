@@ -75,7 +75,7 @@ class Cgnr final : public Solver {
     }
     out.status = SolverStatus::NotConverged;
     out.message = "CGNR reached the iteration limit " + std::to_string(max_it) +
-                  " with normal residual " + std::to_string(rep.measure_history.back()) + " (" +
+                  " with normal residual " + detail::sci(rep.measure_history.back()) + " (" +
                   std::to_string(out.restarts) + " residual replacements)";
     return out;
   }

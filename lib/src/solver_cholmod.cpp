@@ -85,7 +85,7 @@ class Cholmod final : public Solver {
       rhs = A.transpose() * (b - A * q);
     }
     out.status = SolverStatus::NotConverged;
-    out.message = "CHOLMOD: normal residual " + std::to_string(rep.measure_history.back()) +
+    out.message = "CHOLMOD: normal residual " + detail::sci(rep.measure_history.back()) +
                   " after " + std::to_string(kMaxRefinementSteps) + " refinement steps";
     return out;
   }

@@ -62,12 +62,12 @@ class GaussSeidel final : public Solver {
       if (!std::isfinite(m) || m > detail::kDivergenceFactor * std::max(first, 1.0)) {
         out.status = SolverStatus::NotConverged;
         out.message = "Gauss-Seidel diverged (A is not diagonally dominant): residual " +
-                      std::to_string(m) + " after " + std::to_string(k + 1) + " sweeps";
+                      detail::sci(m) + " after " + std::to_string(k + 1) + " sweeps";
         return out;
       }
     }
     out.status = SolverStatus::NotConverged;
-    out.message = "Gauss-Seidel stagnated: residual " + std::to_string(rep.measure_history.back()) +
+    out.message = "Gauss-Seidel stagnated: residual " + detail::sci(rep.measure_history.back()) +
                   " after " + std::to_string(n_sweeps) + " sweeps";
     return out;
   }
@@ -113,7 +113,7 @@ class GaussSeidelNormal final : public Solver {
     }
     out.status = SolverStatus::NotConverged;
     out.message = "Gauss-Seidel on the normal equations: residual " +
-                  std::to_string(rep.measure_history.back()) + " after " +
+                  detail::sci(rep.measure_history.back()) + " after " +
                   std::to_string(n_sweeps) + " sweeps (rate set by cond(A)^2)";
     return out;
   }

@@ -1,7 +1,9 @@
 #pragma once
 // Factories of the individual solvers (one solver_*.cpp each), gathered by
 // the registry in solver_base.cpp. Internal to the library.
+#include <cstdio>
 #include <memory>
+#include <string>
 
 #include "sphv/solvers.hpp"
 
@@ -31,6 +33,13 @@ inline constexpr int kDefaultSweeps = 5000;
 /// An iteration whose measure grows beyond kDivergenceFactor times its
 /// initial value, or becomes non-finite, is reported as diverged.
 inline constexpr double kDivergenceFactor = 1e8;
+
+/// A residual for a message: 3 significant digits, exponent form.
+inline std::string sci(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3e", x);
+  return buf;
+}
 
 int default_iterations(const Solver& s, Eigen::Index n, int per_unknown = kKrylovIterationsPerUnknown);
 

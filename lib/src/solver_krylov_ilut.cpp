@@ -69,8 +69,8 @@ class IlutKrylov final : public Solver {
     out.status = SolverStatus::NotConverged;
     out.message = std::string(name_) + " stopped after " + std::to_string(out.iterations) +
                   " iterations and " + std::to_string(out.restarts) +
-                  " restarts with measured residual " + std::to_string(rep.measure_history.back()) +
-                  " (Eigen's estimate " + std::to_string(method_->error()) + ")";
+                  " restarts with measured residual " + detail::sci(rep.measure_history.back()) +
+                  " (Eigen's estimate " + detail::sci(method_->error()) + ")";
     return out;
   }
 

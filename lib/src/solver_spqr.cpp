@@ -63,7 +63,7 @@ class Spqr final : public Solver {
       r = b - A * q;
     }
     out.status = SolverStatus::NotConverged;
-    out.message += "; normal residual " + std::to_string(rep.measure_history.back()) + " after " +
+    out.message += "; normal residual " + detail::sci(rep.measure_history.back()) + " after " +
                    std::to_string(kMaxRefinementSteps) + " refinement steps";
     return out;
   }
