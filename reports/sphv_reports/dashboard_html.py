@@ -19,7 +19,7 @@ body { font-family: system-ui, sans-serif; margin: 1.5em auto; max-width: 1320px
 h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 1.6em; }
 table { border-collapse: collapse; margin: .6em 0; font-size: .92em; }
 th, td { border: 1px solid #ccc; padding: .25em .6em; text-align: right; }
-th { background: #f2f2f2; } td { overflow-wrap: anywhere; } td:first-child, th:first-child { text-align: left; }
+th { background: #f2f2f2; } .wrap { overflow-wrap: anywhere; max-width: 40em; } td:first-child, th:first-child { text-align: left; }
 .charts { display: flex; flex-wrap: wrap; gap: 1em; }
 .chart { border: 1px solid #ddd; padding: .3em; background: #fff; }
 .bad { background: #fbdada; } .good { background: #dff3df; }
@@ -32,8 +32,7 @@ th { background: #f2f2f2; } td { overflow-wrap: anywhere; } td:first-child, th:f
 # Context entries shown per run, when present (benchmarks/run.sh's --benchmark_context
 # keys and Google Benchmark's own).
 RUN_CONTEXT_KEYS = ("sphv_commit", "commit", "sphv_dirty", "sphv_build_type", "sphv_compiler",
-                    "sphv_cxx_flags", "omp_num_threads", "omp_max_threads", "num_cpus", "protocol",
-                    "load_average_1_5_15")
+                    "sphv_cxx_flags", "omp_num_threads", "protocol", "load_average_1_5_15")
 
 
 def _context_text(value):
@@ -41,6 +40,10 @@ def _context_text(value):
         return " / ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in value)
     text = str(value)
     return text[:12] if len(text) == 40 and all(c in "0123456789abcdef" for c in text) else text
+
+
+def _n_label(stage):
+    return "N (array elements)" if ba.STREAM_NAME.search(stage) else "N (particles or unknowns)"
 
 
 def _e(text):
@@ -79,11 +82,11 @@ def render(runs, command):
     latest_map = ba.latest(runs)
     stages = ba.by_stage(latest_map)
     hist = ba.history(runs)
-    charts, sections = {}, []
+    charts, sections, details = {}, [], []
     last = runs[-1]
 
     shown = [k for k in RUN_CONTEXT_KEYS if any(k in r.context for r in runs)]
-    run_rows = [[_e(os.path.basename(r.path)), _e(r.date_text)]
+    run_rows = [[_e(os.path.basename(r.path)), _e(r.date_text[:19].replace("T", " "))]
                 + [_e(_context_text(r.context.get(k, "—"))) for k in shown] for r in runs]
     sections.append(f"<h2>Runs</h2><p>{len(runs)} Google Benchmark JSON file(s); the newest is "
                     f"{_e(os.path.basename(last.path))}.</p>"
@@ -95,12 +98,12 @@ def render(runs, command):
     divs = []
     for stage in sorted(stages):
         key = f"time-{stage}"
-        charts[key] = {"title": f"{stage}: time against N", "xlabel": "N (particles or unknowns)",
+        charts[key] = {"title": f"{stage}: time against N", "xlabel": _n_label(stage),
                        "ylabel": "real time per iteration (s)", "xlog": True, "ylog": True,
                        "series": [{"name": v, "points": [[n, t] for n, t in pts]}
                                   for v, pts in sorted(stages[stage].items())]}
         divs.append(f'<div class="chart" data-chart="{_e(key)}"></div>')
-    sections.append("<h2>Time against N, per stage (latest measurement of each benchmark)</h2>"
+    details.append("<h2>Time against N, per stage (latest measurement of each benchmark)</h2>"
                     f'<div class="charts">{"".join(divs)}</div>')
 
     memory = ba.memory_by_stage(latest_map)
@@ -108,12 +111,12 @@ def render(runs, command):
         divs = []
         for stage in sorted(memory):
             key = f"memory-{stage}"
-            charts[key] = {"title": f"{stage}: peak memory against N", "xlabel": "N (particles or unknowns)",
+            charts[key] = {"title": f"{stage}: peak memory against N", "xlabel": _n_label(stage),
                            "ylabel": "peak heap (MB)", "xlog": True, "ylog": True,
                            "series": [{"name": v, "points": [[n, b / 1e6] for n, b in pts]}
                                       for v, pts in sorted(memory[stage].items())]}
             divs.append(f'<div class="chart" data-chart="{_e(key)}"></div>')
-        sections.append("<h2>Peak memory against N</h2><p class='note'>The peak heap each benchmark "
+        details.append("<h2>Peak memory against N</h2><p class='note'>The peak heap each benchmark "
                         "reports (counter peak_heap_bytes), latest measurement.</p>"
                         f'<div class="charts">{"".join(divs)}</div>')
 
@@ -190,8 +193,10 @@ def render(runs, command):
     for name in sorted(latest_map, key=lambda k: ba.natural_key(latest_map[k][0])):
         m, run = latest_map[name]
         counters = ", ".join(f"{k} = {v:.4g}" for k, v in sorted(m.counters.items()))
-        table_rows.append([_e(name), _seconds(m.seconds), str(m.repetitions), _e(counters),
+        table_rows.append([_e(name), _seconds(m.seconds), str(m.repetitions),
+                           f'<div class="wrap">{_e(counters)}</div>',
                            _e(os.path.basename(run.path))])
+    sections += details
     sections.append("<h2>Every benchmark (latest measurement)</h2>"
                     + _table(["benchmark", "real time", "repetitions", "counters", "run"], table_rows))
 
