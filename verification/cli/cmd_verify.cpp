@@ -1,0 +1,166 @@
+// `sphv verify`: run a verification study and write its results table
+// (interfaces.md "sphv verify", "Study results").
+//
+//   sphv verify                              # the default study -> results/
+//   sphv verify --study quick --check        # what ctest runs (label verification;quick)
+//   sphv verify --study my.json --out runs/a # a user's study file (README "Study files")
+//   sphv verify --study quick --update-baselines
+//   sphv verify --print-study default        # the built-in study as JSON
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "cli/command.hpp"
+#include "cli/list_topics.hpp"
+#include "harness/baselines.hpp"
+#include "harness/checks.hpp"
+#include "harness/fields.hpp"
+#include "harness/mutants.hpp"
+#include "harness/results.hpp"
+#include "harness/runner.hpp"
+#include "harness/study.hpp"
+
+namespace sphv::cli {
+namespace {
+
+using namespace sphv::harness;
+
+struct VerifyOptions {
+  std::string study = "default";
+  std::string out = "results";
+  std::string baselines = std::string(SPHV_SOURCE_DIR) + "/verification/baselines";
+  std::string print_study;
+  std::string mutate;
+  bool check = false, update_baselines = false, quiet = false, no_tables = false;
+};
+
+// A one-line progress bar on stderr, only when stderr is a terminal.
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool enabled) : enabled_(enabled && isatty(fileno(stderr))) {}
+  void operator()(double fraction, const std::string&) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (fraction < 1.0 && now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    const int width = 40, filled = static_cast<int>(fraction * width + 0.5);
+    const double s = std::chrono::duration<double>(now - start_).count();
+    std::fprintf(stderr, "\r[%s%s] %3.0f%%  %5.0f s", std::string(filled, '#').c_str(),
+                 std::string(width - filled, ' ').c_str(), 100.0 * fraction, s);
+    if (fraction >= 1.0) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_{};
+};
+
+void run(const VerifyOptions& o) {
+  if (!o.print_study.empty()) {
+    std::cout << builtin_study(o.print_study).dump(2) << "\n";
+    return;
+  }
+  if (!o.mutate.empty() && !is_known_mutation(o.mutate))
+    throw UsageError("unknown --mutate '" + o.mutate + "' (known: drop-grad-rho)");
+  Study study;
+  try {
+    study = load_study(o.study);
+  } catch (const StudyError& e) {
+    throw StatusError(kExitError, e.what());
+  }
+  const std::filesystem::path dir(o.out);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw StatusError(kExitError, fmt::format("cannot create --out {}: {}", o.out, ec.message()));
+  if (!o.quiet)
+    std::cerr << fmt::format("sphv verify: study '{}' ({} cases) -> {}\n", study.name,
+                             study.cases.size(), dir.string());
+  ProgressBar bar(!o.quiet);
+  RunOptions ro;
+  ro.progress = [&bar](double f, const std::string& l) { bar(f, l); };
+  ro.mutation = o.mutate;
+  const StudyRun res = run_study(study, ro);
+
+  const auto checks = run_theory_checks(res.rows);
+  nlohmann::json extra = {{"run", {{"seconds", res.seconds}, {"mutation", o.mutate}}},
+                          {"checks", checks_json(checks)}};
+  write_results_csv(dir / "results.csv", res.rows);
+  write_results_json(dir / "results.json", study, res.rows, extra);
+  if (!o.quiet && !o.no_tables) print_convergence_tables(std::cout, res.rows);
+  if (!o.quiet) print_check_summary(std::cout, checks, /*failures_only=*/!o.check);
+  std::cerr << fmt::format("sphv verify: {} rows in {:.1f} s; wrote {} and {}\n", res.rows.size(),
+                           res.seconds, (dir / "results.csv").string(),
+                           (dir / "results.json").string());
+
+  const std::filesystem::path base = baseline_path(o.baselines, study.name);
+  if (o.update_baselines) {
+    const auto moved = update_baseline(base, res.rows);
+    print_baseline_changes(std::cout, base, moved);
+  }
+  if (o.check) {
+    std::size_t failed = 0;
+    for (const auto& c : checks) failed += !c.passed;
+    const auto regress = compare_to_baseline(base, res.rows);
+    for (const auto& r : regress) std::cout << "REGRESSION " << r << "\n";
+    if (failed || !regress.empty())
+      throw StatusError(kExitCheckFailed,
+                        fmt::format("verify --check: {} theory check(s) failed, {} baseline "
+                                    "regression(s) (study '{}')",
+                                    failed, regress.size(), study.name));
+    std::cout << fmt::format("verify --check: all {} theory checks passed; baseline {} matches\n",
+                             checks.size(), base.string());
+  }
+}
+
+const Registration kReg{"verify", [](CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "verify",
+      "Run a verification study: operators x formulas x kernels x fields x layouts x refinement\n"
+      "paths x levels; write DIR/results.csv and DIR/results.json (interfaces.md).\n"
+      "Sample: sphv verify --study quick --check --out results/quick");
+  auto o = std::make_shared<VerifyOptions>();
+  cmd->add_option("--study", o->study, "quick | default | full | a JSON study file")
+      ->capture_default_str();
+  cmd->add_option("--out", o->out, "output directory (created if missing)")->capture_default_str();
+  cmd->add_flag("--check", o->check,
+                "compare with the expectations from theory and the stored baselines; exit 4 on "
+                "any failure, naming the case");
+  cmd->add_flag("--update-baselines", o->update_baselines,
+                "rewrite the study's baseline file and print what moved");
+  cmd->add_option("--baselines", o->baselines, "baseline directory")->capture_default_str();
+  cmd->add_flag("--quiet", o->quiet, "no progress bar, tables or check summary");
+  cmd->add_flag("--no-tables", o->no_tables, "no per-case convergence tables on stdout");
+  cmd->add_option("--print-study", o->print_study, "print a built-in study document and exit");
+  // Developer option (hidden: empty group): run with a deliberately wrong
+  // formula to prove the checks fail (harness/mutants.hpp, tests/verify.cmake).
+  cmd->add_option("--mutate", o->mutate, "developer: deliberately wrong formula")->group("");
+  cmd->callback([o] { run(*o); });
+}};
+
+const ListTopicRegistration kStudies{"studies", "built-in verification studies (sphv verify --study)",
+                                     [](std::ostream& out) {
+                                       for (const auto& n : builtin_study_names()) {
+                                         const auto d = builtin_study(n);
+                                         out << fmt::format("{:<8} {}\n", n,
+                                                            d["description"].get<std::string>());
+                                       }
+                                     }};
+const ListTopicRegistration kCases{"cases", "case kinds of verification studies",
+                                   [](std::ostream& out) {
+                                     for (const auto* k : case_kinds())
+                                       out << fmt::format("{:<11} {}\n", k->name, k->description);
+                                   }};
+const ListTopicRegistration kFields{"fields", "built-in manufactured solutions (2D; 3D analogues)",
+                                    [](std::ostream& out) {
+                                      for (const auto& f : builtin_fields(2))
+                                        out << fmt::format("{:<14} {:<44} {}\n", f.name, f.expr, f.why);
+                                    }};
+
+}  // namespace
+}  // namespace sphv::cli

@@ -1,0 +1,123 @@
+// Case kind "operator": the particle approximations of method.md §3
+// (gradient, Laplacian, divergence) against manufactured solutions whose exact
+// derivatives are derived symbolically (expr/field.hpp). For every fluid
+// particle the error is |approx - exact| (Euclidean norm for the gradient);
+// boundary-band particles carry field values but are not scored.
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+#include "expr/field.hpp"
+#include "harness/case.hpp"
+#include "harness/mutants.hpp"
+#include "sphv/operators.hpp"
+
+namespace sphv::harness {
+namespace {
+
+// Deriving a field symbolically costs milliseconds; a study evaluates the
+// same few fields thousands of times, so each is derived once.
+template <class Field>
+const Field& cached(const std::string& text, int dim) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::string, int>, std::unique_ptr<Field>> cache;
+  std::lock_guard lock(mutex);
+  auto& slot = cache[{text, dim}];
+  if (!slot) {
+    if constexpr (std::is_same_v<Field, expr::VectorField>)
+      slot = std::make_unique<Field>(expr::VectorField::from_list(text, dim));
+    else
+      slot = std::make_unique<Field>(text, dim);
+  }
+  return *slot;
+}
+
+std::string mutation_of(const CaseSpec& c) {
+  return c.params.contains("mutation") ? c.params["mutation"].get<std::string>() : "";
+}
+
+void validate(const CaseSpec& c) {
+  const bool vector = c.field_expr.find(';') != std::string::npos;
+  if (c.op == "gradient") {
+    if (!parse_gradient_formula(c.formula))
+      throw std::invalid_argument("unknown gradient formula '" + c.formula + "'");
+  } else if (c.op == "laplacian") {
+    // A formula undefined for the kernel (basic Laplacian with spiky) is not
+    // an error: its rows record NaN, as the operators return (formulas.hpp).
+    if (!parse_laplacian_formula(c.formula))
+      throw std::invalid_argument("unknown Laplacian formula '" + c.formula + "'");
+  } else if (c.op == "divergence") {
+    if (!parse_divergence_formula(c.formula))
+      throw std::invalid_argument("unknown divergence formula '" + c.formula + "'");
+  } else {
+    throw std::invalid_argument("unknown operator '" + c.op +
+                                "' for kind 'operator' (known: gradient, laplacian, divergence)");
+  }
+  if (vector != (c.op == "divergence"))
+    throw std::invalid_argument(c.op == "divergence"
+                                    ? "the divergence needs a vector field \"E1;E2[;E3]\""
+                                    : "the " + c.op + " needs a scalar field");
+  const std::string m = mutation_of(c);
+  if (!m.empty() && !is_known_mutation(m))
+    throw std::invalid_argument("unknown mutation '" + m + "'");
+  try {
+    if (vector)
+      (void)cached<expr::VectorField>(c.field_expr, c.dim);
+    else
+      (void)cached<expr::ScalarField>(c.field_expr, c.dim);
+  } catch (const expr::ParseError& e) {
+    throw std::invalid_argument("field '" + c.field + "' = \"" + c.field_expr + "\": " + e.what());
+  }
+}
+
+template <int D>
+std::vector<ResultRow> run(const CaseSpec& c, const LevelGeometry<D>& g) {
+  const auto& ps = g.ps;
+  std::vector<double> err(ps.size(), 0.0);
+  if (c.op == "divergence") {
+    const auto& F = cached<expr::VectorField>(c.field_expr, D);
+    std::vector<Vec<D>> w(ps.size());
+    for (std::size_t i = 0; i < ps.size(); ++i) w[i] = F.template value<D>(ps.x[i]);
+    const auto div = divergence<D>(*parse_divergence_formula(c.formula), g.disc, w);
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.is_fluid(i)) err[i] = std::abs(div[i] - F.template divergence<D>(ps.x[i]));
+    return error_rows<D>(c, g, err);
+  }
+  const auto& F = cached<expr::ScalarField>(c.field_expr, D);
+  std::vector<double> f(ps.size());
+  for (std::size_t i = 0; i < ps.size(); ++i) f[i] = F.template value<D>(ps.x[i]);
+  if (c.op == "gradient") {
+    const auto grad = gradient<D>(*parse_gradient_formula(c.formula), g.disc, f);
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.is_fluid(i)) err[i] = (grad[i] - F.template gradient<D>(ps.x[i])).norm();
+  } else {
+    const auto formula = *parse_laplacian_formula(c.formula);
+    const bool mutant =
+        formula == LaplacianFormula::Difference && mutation_of(c) == kMutationDropGradRho;
+    const auto lap = mutant ? difference_laplacian_without_grad_rho<D>(g.disc, f)
+                            : laplacian<D>(formula, g.disc, f);
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.is_fluid(i)) err[i] = std::abs(lap[i] - F.template laplacian<D>(ps.x[i]));
+  }
+  return error_rows<D>(c, g, err);
+}
+
+std::vector<std::string> all_formulas(const std::string& op) {
+  std::vector<std::string> out;
+  if (op == "gradient")
+    for (auto f : kAllGradients) out.emplace_back(formula_name(f));
+  if (op == "laplacian")
+    for (auto f : kAllLaplacians) out.emplace_back(formula_name(f));
+  if (op == "divergence")
+    for (auto f : kAllDivergences) out.emplace_back(formula_name(f));
+  return out;
+}
+
+const CaseRegistration kRegistration{CaseKind{
+    "operator",
+    "SPH gradient, Laplacian and divergence formulas against manufactured solutions (method.md §3)",
+    validate, run<2>, run<3>, all_formulas}};
+
+}  // namespace
+}  // namespace sphv::harness

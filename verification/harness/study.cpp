@@ -1,0 +1,238 @@
+#include "harness/study.hpp"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "harness/fields.hpp"
+
+namespace sphv::harness {
+
+namespace {
+
+using nlohmann::json;
+
+// Everything a message needs to say where the problem is.
+struct Where {
+  std::string origin;
+  int sweep = -1;
+  [[noreturn]] void fail(const std::string& what) const {
+    if (sweep < 0) throw StudyError(origin + ": " + what);
+    throw StudyError(fmt::format("{}: sweep {}: {}", origin, sweep, what));
+  }
+};
+
+void only_keys(const json& j, std::initializer_list<const char*> allowed, const Where& w,
+               const std::string& what) {
+  if (!j.is_object()) w.fail(what + " must be a JSON object");
+  for (const auto& [key, value] : j.items()) {
+    bool ok = false;
+    for (const char* a : allowed) ok |= key == a;
+    if (!ok) {
+      std::string list;
+      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      w.fail(fmt::format("unknown key '{}' in {} (allowed: {})", key, what, list));
+    }
+  }
+}
+
+template <class T>
+T get(const json& j, const char* key, const T& fallback, const Where& w, const std::string& what) {
+  if (!j.contains(key)) return fallback;
+  try {
+    return j.at(key).get<T>();
+  } catch (const json::exception&) {
+    w.fail(fmt::format("'{}' in {} has the wrong type ({})", key, what, j.at(key).dump()));
+  }
+}
+
+// A list, or a single value standing for a one-element list.
+json as_list(const json& j) { return j.is_array() ? j : json::array({j}); }
+
+LayoutSpec parse_layout(const json& j, const Where& w) {
+  only_keys(j, {"layout", "jitter", "seed"}, w, "a layout");
+  LayoutSpec s;
+  s.name = get<std::string>(j, "layout", "", w, "a layout");
+  if (s.name == "lattice") {
+    s.lattice = LatticeKind::Square;
+  } else if (s.name == "hexagonal") {
+    s.lattice = LatticeKind::Hexagonal;
+  } else if (s.name == "jittered") {
+    s.lattice = LatticeKind::Square;
+  } else {
+    w.fail("unknown layout '" + s.name + "' (known: lattice, jittered, hexagonal)");
+  }
+  s.jitter = get<double>(j, "jitter", 0.0, w, "a layout");
+  s.seed = get<std::uint64_t>(j, "seed", 1, w, "a layout");
+  if (s.name == "jittered" && !(s.jitter > 0.0 && s.jitter < 0.5))
+    w.fail(fmt::format("jittered layout needs 0 < jitter < 0.5 (got {})", s.jitter));
+  if (s.name != "jittered" && s.jitter != 0.0)
+    w.fail("only the 'jittered' layout takes a jitter");
+  return s;
+}
+
+PathSpec parse_path(const json& j, const Where& w) {
+  only_keys(j, {"path", "ratio", "h", "c", "cells"}, w, "a path");
+  PathSpec p;
+  p.name = get<std::string>(j, "path", "", w, "a path");
+  p.ratio = get<double>(j, "ratio", 0.0, w, "a path");
+  p.h = get<double>(j, "h", 0.0, w, "a path");
+  p.c = get<double>(j, "c", 0.0, w, "a path");
+  p.cells = get<std::vector<int>>(j, "cells", {}, w, "a path");
+  const double param = p.name == "fixed-ratio" ? p.ratio : p.name == "fixed-h" ? p.h : p.c;
+  const char* pname = p.name == "fixed-ratio" ? "ratio" : p.name == "fixed-h" ? "h" : "c";
+  if (p.name != "fixed-ratio" && p.name != "fixed-h" && p.name != "h-sqrt-dx")
+    w.fail("unknown path '" + p.name + "' (known: fixed-ratio, fixed-h, h-sqrt-dx)");
+  if (!(param > 0.0)) w.fail(fmt::format("path {} needs a positive '{}'", p.name, pname));
+  if (p.cells.size() < 2) w.fail("path " + p.label() + " needs at least two levels in 'cells'");
+  for (std::size_t k = 0; k < p.cells.size(); ++k) {
+    if (p.cells[k] < 2) w.fail(fmt::format("path {}: cells must be >= 2", p.label()));
+    if (k > 0 && p.cells[k] <= p.cells[k - 1])
+      w.fail(fmt::format("path {}: cells must increase from level to level", p.label()));
+  }
+  for (std::size_t k = 0; k < p.cells.size(); ++k) {
+    const Level l = level_of(p, static_cast<int>(k));
+    // Each fluid particle's support must fit the unit box for an interior region.
+    if (!(l.h < 0.5))
+      w.fail(fmt::format("path {} level {}: h = {} leaves no interior region in [0,1] (need h < 0.5)",
+                         p.label(), k, l.h));
+    if (l.h < l.dx)
+      w.fail(fmt::format("path {} level {}: h = {} is below dx = {} (no neighbours)", p.label(), k,
+                         l.h, l.dx));
+  }
+  return p;
+}
+
+}  // namespace
+
+Study parse_study(const json& doc, const std::string& origin) {
+  Where w{origin};
+  only_keys(doc, {"name", "description", "sweeps"}, w, "the study");
+  Study st;
+  st.source = doc;
+  st.name = get<std::string>(doc, "name", "", w, "the study");
+  if (st.name.empty()) w.fail("the study needs a 'name'");
+  st.description = get<std::string>(doc, "description", "", w, "the study");
+  if (!doc.contains("sweeps") || !doc["sweeps"].is_array() || doc["sweeps"].empty())
+    w.fail("the study needs a non-empty 'sweeps' list");
+  std::set<std::string> names;
+  for (std::size_t s = 0; s < doc["sweeps"].size(); ++s) {
+    w.sweep = static_cast<int>(s);
+    const json& sw = doc["sweeps"][s];
+    only_keys(sw, {"kind", "dim", "kernels", "layouts", "band", "paths", "operators", "params"}, w,
+              "a sweep");
+    const std::string kind_name = get<std::string>(sw, "kind", "operator", w, "a sweep");
+    const CaseKind* kind = nullptr;
+    try {
+      kind = &find_case_kind(kind_name);
+    } catch (const std::invalid_argument& e) {
+      w.fail(e.what());
+    }
+    const int dim = get<int>(sw, "dim", 2, w, "a sweep");
+    if (dim != 2 && dim != 3) w.fail(fmt::format("dim must be 2 or 3 (got {})", dim));
+    for (const char* required : {"kernels", "layouts", "paths", "operators"})
+      if (!sw.contains(required)) w.fail(fmt::format("a sweep needs '{}'", required));
+    std::vector<KernelType> kernels;
+    for (const auto& k : as_list(sw["kernels"])) {
+      if (!k.is_string()) w.fail("kernels must be names");
+      const auto t = parse_kernel(k.get<std::string>());
+      if (!t) w.fail("unknown kernel '" + k.get<std::string>() + "'");
+      kernels.push_back(*t);
+    }
+    std::vector<LayoutSpec> layouts;
+    for (const auto& l : as_list(sw["layouts"])) layouts.push_back(parse_layout(l, w));
+    std::vector<bool> bands;
+    for (const auto& b : as_list(sw.value("band", json(true)))) {
+      if (!b.is_boolean()) w.fail("band must be true or false");
+      bands.push_back(b.get<bool>());
+    }
+    std::vector<PathSpec> paths;
+    for (const auto& p : as_list(sw["paths"])) paths.push_back(parse_path(p, w));
+    const json params = sw.value("params", json::object());
+    if (!params.is_object()) w.fail("params must be an object");
+
+    for (const auto& o : as_list(sw["operators"])) {
+      only_keys(o, {"operator", "formulas", "fields"}, w, "an operator entry");
+      const std::string op = get<std::string>(o, "operator", "", w, "an operator entry");
+      std::vector<std::string> formulas;
+      const json fj = o.value("formulas", json("all"));
+      if (fj.is_string() && fj.get<std::string>() == "all") {
+        if (kind->all_formulas) formulas = kind->all_formulas(op);
+        if (formulas.empty()) w.fail("case kind '" + kind_name + "' has no formulas for '" + op + "'");
+      } else {
+        for (const auto& f : as_list(fj)) {
+          if (!f.is_string()) w.fail("formulas must be names or \"all\"");
+          formulas.push_back(f.get<std::string>());
+        }
+      }
+      std::vector<FieldDef> fields;
+      if (!o.contains("fields")) w.fail("operator entry '" + op + "' needs 'fields'");
+      for (const auto& f : as_list(o["fields"])) {
+        if (f.is_string()) {
+          const auto def = builtin_field(f.get<std::string>(), dim);
+          if (!def) w.fail(fmt::format("unknown field '{}' (give {{\"name\": ..., \"expr\": ...}} for your own)",
+                                       f.get<std::string>()));
+          fields.push_back(*def);
+        } else {
+          only_keys(f, {"name", "expr"}, w, "a field");
+          FieldDef d;
+          d.name = get<std::string>(f, "name", "", w, "a field");
+          d.expr = get<std::string>(f, "expr", "", w, "a field");
+          if (d.name.empty() || d.expr.empty()) w.fail("a field needs a 'name' and an 'expr'");
+          d.vector = d.expr.find(';') != std::string::npos;
+          fields.push_back(d);
+        }
+      }
+      for (KernelType kernel : kernels)
+        for (const auto& layout : layouts)
+          for (bool band : bands)
+            for (const auto& path : paths)
+              for (const auto& formula : formulas)
+                for (const auto& field : fields) {
+                  CaseSpec c;
+                  c.study = st.name;
+                  c.kind = kind_name;
+                  c.dim = dim;
+                  c.op = op;
+                  c.formula = formula;
+                  c.kernel = kernel;
+                  c.field = field.name;
+                  c.field_expr = field.expr;
+                  c.layout = layout;
+                  c.layout.band = band;
+                  c.path = path;
+                  c.params = params;
+                  try {
+                    if (kind->validate) kind->validate(c);
+                  } catch (const std::exception& e) {
+                    w.fail(c.name() + ": " + e.what());
+                  }
+                  if (!names.insert(c.name()).second)
+                    w.fail("case " + c.name() + " appears twice");
+                  st.cases.push_back(std::move(c));
+                }
+    }
+  }
+  return st;
+}
+
+Study load_study(const std::string& name_or_file) {
+  for (const auto& n : builtin_study_names())
+    if (n == name_or_file) return parse_study(builtin_study(n), "built-in study '" + n + "'");
+  const std::filesystem::path p(name_or_file);
+  std::ifstream in(p);
+  if (!in)
+    throw StudyError(fmt::format("study '{}' is neither a built-in study ({}) nor a readable file",
+                                 name_or_file, fmt::join(builtin_study_names(), ", ")));
+  json doc;
+  try {
+    doc = json::parse(in, nullptr, true, /*ignore_comments=*/true);
+  } catch (const json::parse_error& e) {
+    throw StudyError(fmt::format("{}: not valid JSON: {}", name_or_file, e.what()));
+  }
+  return parse_study(doc, name_or_file);
+}
+
+}  // namespace sphv::harness
