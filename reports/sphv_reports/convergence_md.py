@@ -5,6 +5,7 @@ from the table; the prose around it is fixed.
 """
 import csv
 import io
+import json
 import math
 import os
 
@@ -179,6 +180,27 @@ def _before_after(series):
             if "before" in d and "after" in d]
 
 
+def _solve_report_text(csv_path):
+    """One sentence from the `sphv project --report` JSON kept next to the CSV, if there is one."""
+    try:
+        with open(os.path.splitext(csv_path)[0] + ".json", encoding="utf-8") as f:
+            rep = json.load(f)
+    except (OSError, ValueError):
+        return ""
+    if not isinstance(rep, dict) or "solver" not in rep:
+        return ""
+    parts = [f"solver `{rep['solver']}`"]
+    if "laplacian" in rep:
+        parts.append(f"{rep['laplacian']} Laplacian")
+    if "converged" in rep:
+        parts.append("converged" if rep["converged"] else "NOT converged")
+    if isinstance(rep.get("iterations"), (int, float)):
+        parts.append(f"{rep['iterations']} iterations")
+    if isinstance(rep.get("final_residual"), (int, float)):
+        parts.append(f"‖Aq − b‖/‖b‖ = {rep['final_residual']:.3g}")
+    return " Solve (from the `sphv project` report): " + ", ".join(parts) + "."
+
+
 def _velocity_section(path, stage, out_dir):
     out = ["## The thesis's case: velocity field before and after", ""]
     if path is None:
@@ -191,7 +213,7 @@ def _velocity_section(path, stage, out_dir):
               "particle)." if data["before_from_gradq"] else "")
     counts = (f"{sum(data['fluid'])} fluid particles, {len(data['x']) - sum(data['fluid'])} boundary "
               "particles" if data["has_kind"] else f"{len(data['x'])} particles")
-    out += [f"From `{os.path.basename(path)}` ({counts}).{origin}", "",
+    out += [f"From `{os.path.basename(path)}` ({counts}).{origin}{_solve_report_text(path)}", "",
             "![velocity before and after](figures/velocity-thesis-case.png)", ""]
     divergence = os.path.join(out_dir, "figures", "divergence-thesis-case.png")
     tmp = stage.temp_path_for(divergence)

@@ -21,7 +21,7 @@ from .errors import InputError  # noqa: E402
 BEFORE_COLUMNS = (("w_x", "w_y"), ("u", "v"), ("u_before", "v_before"), ("before_x", "before_y"))
 AFTER_COLUMNS = (("v_x", "v_y"), ("u_after", "v_after"), ("after_x", "after_y"))
 FIG_DPI = 110
-ARROW_SPACINGS = 0.9
+ARROW_SPACINGS = 1.6
 FONT_SIZE = 11
 
 
@@ -90,6 +90,11 @@ def _quiver(ax, data, which, title, scale):
     q = ax.quiver(fx, fy, [v[0] for v in vel], [v[1] for v in vel], speeds, cmap="viridis",
                   angles="xy", scale_units="xy", scale=scale, width=0.004)
     ax.set_aspect("equal")
+    if fx and bx:
+        # The fluid domain and one band layer: the band's outer layers carry no information.
+        pad = 1.5 * _spacing(data)
+        ax.set_xlim(min(fx) - pad, max(fx) + pad)
+        ax.set_ylim(min(fy) - pad, max(fy) + pad)
     ax.set_title(title, fontsize=FONT_SIZE + 1)
     ax.set_xlabel("x (length units)")
     ax.set_ylabel("y (length units)")
@@ -104,20 +109,31 @@ def _spacing(data):
 
 
 def quiver_figure(data, path_png):
-    """Before/after quiver plots side by side, arrows scaled alike so they compare."""
+    """Before and after on one arrow scale and one colour scale, so they compare; and the
+    correction -∇q = v - w on its own scale, whose structure the shared scale hides when the
+    correction is small against w."""
     plt.rcParams.update({"font.size": FONT_SIZE})
-    fig, axes = plt.subplots(1, 2, figsize=(13, 6.2), layout="constrained")
+    fig, axes = plt.subplots(1, 3, figsize=(19, 6.6), layout="constrained")
     vmax = max(max(math.hypot(*v) for v in data["before"]), max(math.hypot(*v) for v in data["after"]))
     spacing = _spacing(data)
     # An arrow of the largest speed spans ARROW_SPACINGS particle spacings.
     scale = vmax / (ARROW_SPACINGS * spacing) if vmax > 0 and spacing > 0 else 1.0
     q0 = _quiver(axes[0], data, "before", "before projection: w (input)" +
                  (" = v + ∇q" if data["before_from_gradq"] else ""), scale)
-    q = _quiver(axes[1], data, "after", "after projection: v = w − ∇q", scale)
-    q.set_clim(0, vmax)
-    cbar = fig.colorbar(q, ax=list(axes), shrink=0.85)
-    q0.set_clim(0, vmax)  # one colour scale for both panels
+    q1 = _quiver(axes[1], data, "after", "after projection: v = w − ∇q (same scale)", scale)
+    for q in (q0, q1):
+        q.set_clim(0, vmax)  # one colour scale for both panels
+    cbar = fig.colorbar(q1, ax=list(axes[:2]), shrink=0.8, location="bottom", aspect=40)
     cbar.set_label("speed |velocity| (length units / time unit)")
+    correction = {**data, "correction": [(a[0] - b[0], a[1] - b[1])
+                                         for a, b in zip(data["after"], data["before"])]}
+    cmax = max(math.hypot(*c) for c in correction["correction"])
+    own_scale = cmax / (ARROW_SPACINGS * spacing) if cmax > 0 and spacing > 0 else 1.0
+    q2 = _quiver(axes[2], correction, "correction",
+                 f"correction −∇q = v − w (own scale: longest = {cmax:.3g})", own_scale)
+    q2.set_clim(0, cmax if cmax > 0 else 1.0)
+    cbar2 = fig.colorbar(q2, ax=axes[2], shrink=0.8, location="bottom", aspect=20)
+    cbar2.set_label("|∇q| (length units / time unit)")
     axes[0].legend(loc="upper left", fontsize=FONT_SIZE - 1, markerscale=3)
     fig.suptitle("The thesis's case (paper Fig. 4–5): velocity field before and after the projection",
                  fontsize=FONT_SIZE + 2)
