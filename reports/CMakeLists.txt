@@ -22,3 +22,10 @@ add_test(NAME reports.dashboard_chromium
   COMMAND "${SPHV_REPORTS_PYTHON}" -B "${_tests}/test_dashboard_chromium.py" -v
   WORKING_DIRECTORY "${_tests}")
 set_tests_properties(reports.dashboard_chromium PROPERTIES LABELS "reports" SKIP_RETURN_CODE 77 TIMEOUT 300)
+# reports/thesis_case_field.py through the real sphv binary.
+if(TARGET sphv_cli)
+  add_test(NAME reports.thesis_case_field
+    COMMAND "${SPHV_REPORTS_PYTHON}" -B "${_tests}/test_thesis_case_field.py" "$<TARGET_FILE:sphv_cli>" -v
+    WORKING_DIRECTORY "${_tests}")
+  set_tests_properties(reports.thesis_case_field PROPERTIES LABELS "reports" TIMEOUT 600)
+endif()
