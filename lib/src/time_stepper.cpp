@@ -1,0 +1,425 @@
+// The incompressible SPH time stepper of method.md §5 (time_stepper.hpp).
+#include "sphv/time_stepper.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "sphv/operators.hpp"
+#include "sphv/particle_shifting.hpp"
+
+namespace sphv {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Relative slack when checking that a box side is a whole number of dx.
+constexpr double kWholeSpacingTolerance = 1e-9;
+/// Two faces count as equally deep (corner particles) within this fraction of dx.
+constexpr double kCornerTieFraction = 1e-9;
+
+std::string num(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+}  // namespace
+
+TimeStepLimits time_step_limits(double dx, double nu, double speed, double cfl,
+                                double viscous_number) {
+  if (!(dx > 0.0 && std::isfinite(dx))) throw std::invalid_argument("dx must be finite and > 0");
+  if (!(nu >= 0.0 && std::isfinite(nu))) throw std::invalid_argument("viscosity must be >= 0");
+  if (!(speed >= 0.0 && std::isfinite(speed)))
+    throw std::invalid_argument("reference speed must be finite and >= 0");
+  if (!(cfl > 0.0) || !(viscous_number > 0.0))
+    throw std::invalid_argument("CFL and viscous numbers must be > 0");
+  TimeStepLimits l;
+  l.cfl = speed > 0.0 ? cfl * dx / speed : kInf;
+  l.viscous = nu > 0.0 ? viscous_number * dx * dx / nu : kInf;
+  return l;
+}
+
+double choose_time_step(std::optional<double> requested, const TimeStepLimits& limits) {
+  if (requested) {
+    const double dt = *requested;
+    if (!(dt > 0.0 && std::isfinite(dt)))
+      throw std::invalid_argument("requested time step " + num(dt) + " must be finite and > 0");
+    if (dt > limits.cfl)
+      throw std::invalid_argument("requested time step " + num(dt) +
+                                  " breaks the CFL limit cfl*dx/U = " + num(limits.cfl));
+    if (dt > limits.viscous)
+      throw std::invalid_argument("requested time step " + num(dt) +
+                                  " breaks the viscous limit c*dx^2/nu = " + num(limits.viscous));
+    if (dt > limits.advective_diffusive)
+      throw std::invalid_argument("requested time step " + num(dt) +
+                                  " breaks the explicit-advection limit nu/U^2 = " +
+                                  num(limits.advective_diffusive) + " of Eulerian runs");
+    return dt;
+  }
+  const double dt = limits.limit();
+  if (!std::isfinite(dt))
+    throw std::invalid_argument(
+        "no time-step limit applies (zero speed and zero viscosity): give a time step");
+  return dt;
+}
+
+template <int D>
+TimeStepper<D>::TimeStepper(FlowDomain<D> domain, StepperOptions<D> opt,
+                            const std::function<Vec<D>(const Vec<D>&)>& u0)
+    : domain_(std::move(domain)), opt_(std::move(opt)), W_(opt_.kernel, opt_.h) {
+  const double dx = opt_.dx;
+  if (!(dx > 0.0 && std::isfinite(dx))) throw std::invalid_argument("dx must be finite and > 0");
+  if (!(opt_.nu >= 0.0)) throw std::invalid_argument("viscosity must be >= 0");
+  if (!opt_.body_force.allFinite()) throw std::invalid_argument("body force must be finite");
+  make_solver(opt_.projection.solver);  // unknown solver: throws before any work
+  const Box<D>& box = domain_.box;
+
+  std::array<long, D> n{}, nb{};
+  for (int k = 0; k < D; ++k) {
+    const double L = box.hi[k] - box.lo[k];
+    if (!(L > 0.0 && std::isfinite(L))) throw std::invalid_argument("box sides must be > 0");
+    n[k] = std::lround(L / dx);
+    if (n[k] < 1 || std::abs(L / dx - static_cast<double>(n[k])) > kWholeSpacingTolerance * L / dx)
+      throw std::invalid_argument("box side " + num(L) + " is not a whole number of dx = " +
+                                  num(dx));
+    nb[k] = domain_.periodic[k] ? 0 : static_cast<long>(std::ceil(opt_.h / dx - 1e-9));
+    if (domain_.periodic[k] && L < 2.0 * opt_.h)
+      throw std::invalid_argument("a periodic side must be at least 2 h long");
+  }
+  LayoutOptions lo;
+  lo.dx = dx;
+  lo.rho_ref = opt_.rho0_reference;
+  rho0_ = uniform_lattice_density<D>(box, lo, W_);
+  const double mass = opt_.rho0_reference * std::pow(dx, D);
+
+  // Fluid sites (cell-centred) first, then the band, lexicographic with axis 0 fastest.
+  for (int pass = 0; pass < 2; ++pass) {
+    std::array<long, D> c;
+    for (int k = 0; k < D; ++k) c[k] = -nb[k];
+    while (true) {
+      bool inside = true;
+      for (int k = 0; k < D; ++k) inside &= (c[k] >= 0 && c[k] < n[k]);
+      Vec<D> p;
+      for (int k = 0; k < D; ++k) p[k] = box.lo[k] + (static_cast<double>(c[k]) + 0.5) * dx;
+      if (pass == 0 && inside) {
+        ps_.add(p, mass);
+      } else if (pass == 1 && !inside) {
+        Vec<D> normal = Vec<D>::Zero(), mirror = p;
+        int owner = -1;
+        double depth = -1.0;
+        for (int k = 0; k < D; ++k) {
+          double dk = -1.0;
+          int face = -1;
+          if (c[k] < 0) {
+            normal[k] = -1.0;
+            mirror[k] = 2.0 * box.lo[k] - p[k];
+            dk = box.lo[k] - p[k];
+            face = 2 * k;
+          } else if (c[k] >= n[k]) {
+            normal[k] = 1.0;
+            mirror[k] = 2.0 * box.hi[k] - p[k];
+            dk = p[k] - box.hi[k];
+            face = 2 * k + 1;
+          }
+          // The deepest face owns the particle; in a tie the later axis wins.
+          if (face >= 0 && dk >= depth - kCornerTieFraction * dx) {
+            depth = dk;
+            owner = face;
+          }
+        }
+        ps_.add(p, mass, Kind::Boundary, normal.normalized(), rho0_);
+        mirror_.push_back(mirror);
+        owner_face_.push_back(owner);
+      }
+      int k = 0;
+      while (k < D) {
+        if (++c[k] < n[k] + nb[k]) break;
+        c[k] = -nb[k];
+        ++k;
+      }
+      if (k == D) break;
+    }
+    if (pass == 0) n_fluid_ = ps_.size();
+  }
+  for (int k = 0; k < D; ++k)
+    if (domain_.periodic[k]) {
+      ps_.periodic.lo[k] = box.lo[k];
+      ps_.periodic.period[k] = box.hi[k] - box.lo[k];
+    }
+  ps_.update_periodicity();
+
+  v_.assign(ps_.size(), Vec<D>::Zero());
+  for (std::size_t i = 0; i < n_fluid_; ++i) {
+    v_[i] = u0(ps_.x[i]);
+    if (!v_[i].allFinite())
+      throw std::invalid_argument("the initial velocity is not finite at particle " +
+                                  std::to_string(i));
+  }
+  limits_ = time_step_limits(dx, opt_.nu, opt_.reference_speed, opt_.cfl, opt_.viscous_number);
+  if (opt_.advection == Advection::Eulerian) {
+    if (opt_.shifting.enabled)
+      throw std::invalid_argument("particle shifting has no meaning for Eulerian (fixed) particles");
+    const double U = opt_.reference_speed;
+    if (U > 0.0) {
+      if (!(opt_.nu > 0.0))
+        throw std::invalid_argument("Eulerian advection needs a viscosity > 0 (explicit central "
+                                    "advection is unstable without diffusion)");
+      limits_.advective_diffusive = kEulerianAdvectionSafety * 2.0 * opt_.nu / (U * U);
+    }
+  }
+  dt_ = choose_time_step(opt_.dt, limits_);
+  refresh();
+  set_wall_velocities(v_);
+}
+
+template <int D>
+void TimeStepper<D>::refresh() {
+  nl_ = find_neighbors(ps_, W_.h());
+  update_density(ps_, nl_, W_);
+  std::vector<std::uint8_t> fluid(ps_.size(), 0);
+  std::fill(fluid.begin(), fluid.begin() + static_cast<std::ptrdiff_t>(n_fluid_), 1);
+  ghost_.emplace(ps_, fluid, W_, mirror_);
+}
+
+template <int D>
+void TimeStepper<D>::set_wall_velocities(std::vector<Vec<D>>& field) const {
+  const auto vm = ghost_->interpolate(std::span<const Vec<D>>(field));
+  for (std::size_t b = 0; b < vm.size(); ++b) {
+    const int face = owner_face_[b];
+    const Vec<D>& U = domain_.wall_velocity[static_cast<std::size_t>(face)];
+    Vec<D> nrm = Vec<D>::Zero();
+    nrm[face / 2] = (face % 2 == 0) ? -1.0 : 1.0;
+    Vec<D>& out = field[n_fluid_ + b];
+    if (domain_.wall[static_cast<std::size_t>(face)] == WallCondition::NoSlip) {
+      out = 2.0 * U - vm[b];  // antisymmetric about U: v = U on the wall
+    } else {
+      out = vm[b] - 2.0 * (vm[b] - U).dot(nrm) * nrm;  // normal part reflected
+    }
+  }
+}
+
+template <int D>
+std::vector<double> TimeStepper<D>::solve_projection(const std::vector<Vec<D>>& w,
+                                                     StepDiagnostics& diag) {
+  const Discretization<D> d(ps_, nl_, W_);
+  const bool fixed = opt_.advection == Advection::Eulerian;
+  ProjectionSystem sys;
+  if (fixed && fixed_solver_) {
+    sys.b = assemble_projection_rhs(opt_.projection.laplacian, d, std::span<const Vec<D>>(w));
+  } else {
+    sys = assemble_projection(opt_.projection.laplacian, d, std::span<const Vec<D>>(w));
+  }
+  const SparseMatrixR& A = fixed && fixed_solver_ ? fixed_A_ : sys.A;
+  const Eigen::Index n = A.rows();
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(n);
+  if (opt_.warm_start && q_.size() == static_cast<std::size_t>(n))
+    q0 = Eigen::Map<const Eigen::VectorXd>(q_.data(), n);
+
+  // Warm start without changing the solver API: solve A dq = b - A q0 for
+  // the correction, q = q0 + dq. Each solver's tolerance is relative to its
+  // own right-hand side, so it is scaled by |b|/|b - A q0| (by |A^T b| /
+  // |A^T (b - A q0)| for the least-squares solvers, whose measure is the
+  // normal residual): the absolute accuracy stays tolerance * |b| (resp.
+  // |A^T b|), the same as a cold solve. For the projected-system solvers the
+  // scale uses b rather than its projection onto range(A), which differ by
+  // the small least-squares floor (solvers.hpp).
+  std::unique_ptr<Solver> own;
+  Solver* solver = fixed_solver_.get();
+  bool need_compute = false;
+  if (!solver) {
+    own = make_solver(opt_.projection.solver, opt_.projection.solver_options);
+    solver = own.get();
+    need_compute = true;
+  }
+  const Eigen::VectorXd rhs = sys.b - A * q0;
+  const bool normal = solver->measure() == ConvergenceMeasure::NormalEquations;
+  const double full = normal ? (A.transpose() * sys.b).norm() : sys.b.norm();
+  const double part = normal ? (A.transpose() * rhs).norm() : rhs.norm();
+  const double tol = opt_.projection.solver_options.tolerance;
+  Eigen::VectorXd q = q0;
+  diag.solver_converged = true;
+  if (full == 0.0) {
+    q.setZero();  // b = 0 (or A^T b = 0): q = 0 is a solution
+    diag.warm_skipped = true;
+  } else if (part <= tol * full) {
+    diag.warm_skipped = true;  // the previous q already meets the tolerance
+  } else {
+    solver->setTolerance(tol * full / part);
+    if (need_compute) {
+      if (fixed) {  // keep the matrix and the factorisation for every later step
+        fixed_A_ = std::move(sys.A);
+        fixed_solver_ = std::move(own);
+        solver = fixed_solver_.get();
+      }
+      solver->compute(fixed ? fixed_A_ : sys.A);
+    }
+    const Eigen::VectorXd dq = solver->solve(rhs);
+    const SolverReport& rep = solver->report();
+    q += dq;
+    diag.solver_iterations = rep.iterations;
+    diag.solver_measure = rep.measured;
+    diag.solver_converged = rep.converged;
+    diag.solve_seconds = rep.setup_seconds + rep.solve_seconds;
+    if (!rep.converged && opt_.stop_on_solver_failure)
+      throw SolveFailure("step " + std::to_string(step_ + 1) + " (t = " + num(t_) + "): solver " +
+                         rep.solver + " did not converge: " + rep.message);
+  }
+  const SparseMatrixR& Af = fixed && fixed_solver_ ? fixed_A_ : sys.A;
+  const double bn = sys.b.norm();
+  diag.solver_residual = bn > 0.0 ? (Af * q - sys.b).norm() / bn : 0.0;
+  std::vector<double> out(q.data(), q.data() + n);
+  remove_fluid_mean(ps_, std::span<double>(out));
+  return out;
+}
+
+template <int D>
+std::size_t TimeStepper<D>::keep_inside() {
+  std::size_t crossings = 0;
+  const Box<D>& box = domain_.box;
+  for (std::size_t i = 0; i < n_fluid_; ++i) {
+    Vec<D>& x = ps_.x[i];
+    bool crossed = false;
+    for (int k = 0; k < D; ++k) {
+      const double lo = box.lo[k], hi = box.hi[k];
+      if (domain_.periodic[k]) {
+        const double L = hi - lo;
+        x[k] -= L * std::floor((x[k] - lo) / L);
+        if (x[k] >= hi) x[k] -= L;  // rounding at the upper edge
+      } else if (x[k] < lo || x[k] > hi) {
+        // A fluid particle beyond a wall: reflected back inside (counted;
+        // a well-resolved run has none).
+        x[k] = x[k] < lo ? 2.0 * lo - x[k] : 2.0 * hi - x[k];
+        x[k] = std::clamp(x[k], lo, hi);
+        crossed = true;
+      }
+    }
+    crossings += crossed;
+  }
+  return crossings;
+}
+
+template <int D>
+void TimeStepper<D>::shift_particles(StepDiagnostics& diag) {
+  set_wall_velocities(v_);
+  const Discretization<D> d(ps_, nl_, W_);
+  std::vector<std::uint8_t> movable(ps_.size(), 0);
+  std::fill(movable.begin(), movable.begin() + static_cast<std::ptrdiff_t>(n_fluid_), 1);
+  const double cap = opt_.shifting.max_fraction_of_dx * opt_.dx;
+  double vmax = 0.0;
+  for (std::size_t i = 0; i < n_fluid_; ++i) vmax = std::max(vmax, v_[i].norm());
+  const auto dr = opt_.shifting.kind == ShiftingKind::Lind2012
+                      ? lind_shift(d, movable, opt_.shifting.coefficient, cap)
+                      : xu_shift(d, movable, opt_.shifting.xu_coefficient, vmax * dt_, cap);
+  // Velocity follows the shifted particle: v_i += (grad v)_i dr_i (DGAF per component).
+  std::vector<double> comp(ps_.size());
+  std::vector<Vec<D>> dv(ps_.size(), Vec<D>::Zero());
+  for (int k = 0; k < D; ++k) {
+    for (std::size_t i = 0; i < ps_.size(); ++i) comp[i] = v_[i][k];
+    const auto g = gradient(GradientFormula::Difference, d, std::span<const double>(comp));
+    for (std::size_t i = 0; i < n_fluid_; ++i) dv[i][k] = g[i].dot(dr[i]);
+  }
+  double max_shift = 0.0;
+  for (std::size_t i = 0; i < n_fluid_; ++i) {
+    ps_.x[i] += dr[i];
+    v_[i] += dv[i];
+    max_shift = std::max(max_shift, dr[i].norm());
+  }
+  diag.max_shift = max_shift / opt_.dx;
+  diag.wall_crossings += keep_inside();
+  refresh();
+}
+
+template <int D>
+double TimeStepper<D>::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < n_fluid_; ++i) e += 0.5 * ps_.mass[i] * v_[i].squaredNorm();
+  return e;
+}
+
+template <int D>
+StepDiagnostics TimeStepper<D>::step() {
+  StepDiagnostics diag;
+  diag.step = step_ + 1;
+  diag.dt = dt_;
+  // The constructor refreshed for step 1; Eulerian particles never move.
+  if (step_ > 0 && opt_.advection == Advection::Lagrangian) refresh();
+  if (opt_.shifting.enabled) shift_particles(diag);
+  set_wall_velocities(v_);
+  const Discretization<D> d(ps_, nl_, W_);
+
+  // 3. Momentum without pressure (method.md §5).
+  const auto lap = vector_laplacian(opt_.viscous_laplacian, d, std::span<const Vec<D>>(v_));
+  std::vector<Vec<D>> w = v_;
+  for (std::size_t i = 0; i < n_fluid_; ++i) w[i] = v_[i] + dt_ * (opt_.body_force + opt_.nu * lap[i]);
+  if (opt_.advection == Advection::Eulerian) {
+    // -(v . grad) v, DGAF gradient of each component (walls carry ghost values).
+    std::vector<double> comp(ps_.size());
+    for (int k = 0; k < D; ++k) {
+      for (std::size_t i = 0; i < ps_.size(); ++i) comp[i] = v_[i][k];
+      const auto g = gradient(GradientFormula::Difference, d, std::span<const double>(comp));
+      for (std::size_t i = 0; i < n_fluid_; ++i) w[i][k] -= dt_ * v_[i].dot(g[i]);
+    }
+  }
+  set_wall_velocities(w);
+
+  // 4.-5. Projection and correction.
+  const auto div_w = divergence(DivergenceFormula::Difference, d, std::span<const Vec<D>>(w));
+  q_ = solve_projection(w, diag);
+  const auto gq = gradient(GradientFormula::Difference, d, std::span<const double>(q_));
+  for (std::size_t i = 0; i < n_fluid_; ++i) v_[i] = w[i] - gq[i];
+  set_wall_velocities(v_);
+
+  // Diagnostics of the corrected field on this configuration.
+  const auto div_v = divergence(DivergenceFormula::Difference, d, std::span<const Vec<D>>(v_));
+  double s_before = 0.0, s_after = 0.0, m_after = 0.0, vmax = 0.0, rho_err = 0.0;
+  double min_d2 = kInf;
+  for (std::size_t i = 0; i < n_fluid_; ++i) {
+    s_before += div_w[i] * div_w[i];
+    s_after += div_v[i] * div_v[i];
+    m_after = std::max(m_after, std::abs(div_v[i]));
+    vmax = std::max(vmax, v_[i].norm());
+    rho_err = std::max(rho_err, std::abs(ps_.rho[i] / rho0_ - 1.0));
+    for (Index j : nl_.row(i))
+      if (j != i) min_d2 = std::min(min_d2, ps_.displacement(i, j).squaredNorm());
+  }
+  const double nf = static_cast<double>(std::max<std::size_t>(n_fluid_, 1));
+  diag.div_before_l2 = std::sqrt(s_before / nf);
+  diag.div_l2 = std::sqrt(s_after / nf);
+  diag.div_linf = m_after;
+  diag.max_speed = vmax;
+  diag.density_error = rho_err;
+  diag.min_pair_distance = std::isfinite(min_d2) ? std::sqrt(min_d2) / opt_.dx : kInf;
+  diag.kinetic_energy = kinetic_energy();
+  if (!(vmax <= opt_.max_speed_factor * std::max(opt_.reference_speed, 0.0)) &&
+      opt_.reference_speed > 0.0)
+    throw FlowError("step " + std::to_string(step_ + 1) + " (t = " + num(t_ + dt_) +
+                    "): max speed " + num(vmax) + " exceeds " + num(opt_.max_speed_factor) +
+                    " x the reference speed " + num(opt_.reference_speed) +
+                    " the time step was chosen for (CFL limit broken: the flow is unstable)");
+
+  // 6. Advection (fluid only; wall particles never move; Eulerian: none).
+  if (opt_.advection == Advection::Lagrangian) {
+    for (std::size_t i = 0; i < n_fluid_; ++i) ps_.x[i] += dt_ * v_[i];
+    diag.wall_crossings += keep_inside();
+  }
+  t_ += dt_;
+  ++step_;
+  diag.t = t_;
+  return diag;
+}
+
+template <int D>
+std::vector<Vec<D>> TimeStepper<D>::sample_velocity(std::span<const Vec<D>> points) const {
+  const std::vector<std::uint8_t> all(ps_.size(), 1);
+  const PointSampler<D> s(ps_, all, W_, points);
+  return s.interpolate(std::span<const Vec<D>>(v_));
+}
+
+template class TimeStepper<2>;
+template class TimeStepper<3>;
+
+}  // namespace sphv

@@ -1,0 +1,20 @@
+# ctest tests of `sphv simulate` (issue 7): outputs and their formats (the
+# .vtu parsed by python's xml.etree), refusals, and the flows' known answers.
+# Short runs are labelled unit/quick (seconds); the full runs slow.
+set(_sphv_sim_check "${CMAKE_CURRENT_LIST_DIR}/simulate_check.py")
+set(_sphv_sim_out "${CMAKE_CURRENT_BINARY_DIR}/simulate_out")
+
+function(sphv_simulate_test name check label)
+  add_test(NAME simulate.${name}
+           COMMAND /usr/bin/python3 ${_sphv_sim_check} $<TARGET_FILE:sphv_cli> ${check}
+                   ${_sphv_sim_out}/${name})
+  set_tests_properties(simulate.${name} PROPERTIES LABELS "${label}")
+endfunction()
+
+sphv_simulate_test(outputs outputs quick)
+sphv_simulate_test(refuses_bad_dt bad-dt unit)
+sphv_simulate_test(refuses_unknown_problem unknown-problem unit)
+sphv_simulate_test(help help unit)
+sphv_simulate_test(cavity_default_meets_ghia cavity-default slow)
+sphv_simulate_test(taylor_green_convergence taylor-green-convergence slow)
+sphv_simulate_test(thesis_block thesis-block slow)
