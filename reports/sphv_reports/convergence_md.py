@@ -148,12 +148,15 @@ def _projection_numbers(series):
     pairs = _before_after(mine)
     if pairs:
         out += ["", "Divergence before and after the projection (same case, level, region and norm):", "",
-                "| case | kernel | layout | level | region | norm | before | after | after / before |",
-                "|---|---|---|---|---|---|---|---|---|"]
+                "| field | formula | kernel | layout | band | path | level | n_particles | region | norm | before | "
+                "after | after / before |",
+                "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for b, a in pairs:
             ratio = a["error"] / b["error"] if b["error"] > 0 else math.nan
-            out.append(f"| {b['case']} | {b['kernel']} | {b['layout']} | {b['level']} | {b['region']} | "
-                       f"{b['norm']} | {b['error']:.3g} | {a['error']:.3g} | {ratio:.3g} |")
+            out.append(f"| {b['field'].replace('before', '*')} | {b['formula']} | {b['kernel']} | "
+                       f"{b['layout']} | {b.get('band', '')} | {b['path']} | {b['level']} | {b['n_particles']} | "
+                       f"{b['region']} | {b['norm']} | "
+                       f"{b['error']:.3g} | {a['error']:.3g} | {ratio:.3g} |")
     return out + [""]
 
 

@@ -19,7 +19,9 @@ from .convergence_fit import EXACT_ERROR  # noqa: E402
 from .thesis_claims import formula_label  # noqa: E402
 
 PREFERRED_KERNELS = ("poly6", "wendland-c2", "cubic", "quintic")
-PREFERRED_FIELDS = ("trig", "exp-cos", "quadratic", "linear", "quadratic-abc")
+# The projection's fields are "case-field:quantity" (verification/harness/projection_cases.cpp):
+# its velocity error on the analytic decomposition is the headline.
+PREFERRED_FIELDS = ("trig", "div-trig", "hodge-trig:v", "exp-cos", "quadratic", "linear", "quadratic-abc")
 # h/dx of the thesis's tests: about ten neighbours in 2D with support radius h.
 THESIS_H_OVER_DX = 2.0
 PATH_ORDER = ("fixed-ratio", "fixed-h", "h-sqrt-dx")
