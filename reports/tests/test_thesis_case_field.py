@@ -27,6 +27,8 @@ MOVING = 9
 class ThesisCaseField(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
+        if SPHV is None:   # found by `unittest discover`: ctest runs it with the binary
+            raise unittest.SkipTest("needs the sphv binary: test_thesis_case_field.py SPHV_BINARY")
         cls.tmp = tempfile.mkdtemp(prefix="sphv-thesis-case-test-")
         cls.out = os.path.join(cls.tmp, "thesis.csv")
         # spqr: a direct solve, fast; the report's figure uses the thesis's CGNR.
