@@ -1,0 +1,219 @@
+// Case kind "projection": the pure-SPH Helmholtz–Hodge projection of
+// method.md §4 (sphv::project: assemble A q = b, least squares, fluid mean of
+// q removed, grad q by DGAF, v = w - grad q).
+//
+// Fields (the `field` column names the field and, after a colon, the
+// quantity scored; the `formula` column is "<laplacian>+<solver>", and a
+// study may give the formula so, e.g. "difference+cgnr", or as a bare
+// Laplacian name that takes params.solver):
+//  - "thesis-block": the thesis's case (paper Fig. 4-5): w = (0.5, 0) at the
+//    fluid particles inside the central 0.2 x 0.2 square, 0 elsewhere.
+//    Scored: div_before and div_after = |difference divergence| of w and v
+//    (the exact divergence of the projected field is 0). The thesis reports
+//    no number; these rows are the numbers.
+//  - "hodge-trig": an exact decomposition w = v + grad q on [0,1]^D with
+//    q = prod_k cos(pi x_k) (so dq/dn = 0 on the walls) and v the curl of the
+//    stream function psi = prod_k sin^2(pi x_k) (2D: v = (psi_y, -psi_x);
+//    3D: v = curl (0, 0, psi) = (psi_y, -psi_x, 0)), divergence-free with
+//    v . n = 0 on the walls. Derivatives are symbolic (expr/field.hpp).
+//    Scored: q (both with their fluid means removed), grad q, v (Euclidean
+//    norm of the error vector), div_before, div_after.
+// A solve that does not converge scores NaN (and the runner's checks see it).
+// Params: "solver" (default spqr: exact least squares, fast at these sizes),
+// "tolerance" (default kDefaultSolverTolerance).
+#include "harness/projection_cases.hpp"
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "expr/field.hpp"
+#include "harness/case.hpp"
+#include "sphv/projection.hpp"
+
+namespace sphv::harness {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// The thesis's moving block: half-width 0.1 about the centre, speed 0.5.
+constexpr double kBlockHalfWidth = 0.1;
+constexpr double kBlockSpeed = 0.5;
+constexpr const char* kDefaultSolver = "spqr";
+
+/// "difference+cgnr" -> ("difference", "cgnr"); a bare Laplacian takes params.solver.
+std::pair<std::string, std::string> split_formula(const CaseSpec& c) {
+  const auto plus = c.formula.find('+');
+  if (plus != std::string::npos) return {c.formula.substr(0, plus), c.formula.substr(plus + 1)};
+  return {c.formula,
+          c.params.contains("solver") ? c.params["solver"].get<std::string>() : kDefaultSolver};
+}
+std::string solver_of(const CaseSpec& c) { return split_formula(c).second; }
+std::string laplacian_of(const CaseSpec& c) { return split_formula(c).first; }
+
+/// q and the stream function of "hodge-trig", derived once per dimension.
+struct Hodge {
+  explicit Hodge(int dim)
+      : q(dim == 2 ? "cos(pi*x)*cos(pi*y)" : "cos(pi*x)*cos(pi*y)*cos(pi*z)", dim),
+        psi(dim == 2 ? "sin(pi*x)^2*sin(pi*y)^2" : "sin(pi*x)^2*sin(pi*y)^2*sin(pi*z)^2", dim) {}
+  expr::ScalarField q, psi;
+  template <int D>
+  Vec<D> v(const Vec<D>& x) const {
+    const Vec<D> g = psi.gradient<D>(x);
+    Vec<D> out = Vec<D>::Zero();
+    out[0] = g[1];
+    out[1] = -g[0];
+    return out;
+  }
+};
+const Hodge& hodge(int dim) {
+  static std::mutex m;
+  static std::map<int, std::unique_ptr<Hodge>> cache;
+  std::lock_guard lock(m);
+  auto& h = cache[dim];
+  if (!h) h = std::make_unique<Hodge>(dim);
+  return *h;
+}
+
+void validate(const CaseSpec& c) {
+  if (c.op != "projection")
+    throw std::invalid_argument("unknown operator '" + c.op + "' for kind 'projection' (known: projection)");
+  const auto lap = parse_laplacian_formula(laplacian_of(c));
+  if (!lap || *lap == LaplacianFormula::Basic)
+    throw std::invalid_argument("the projection's Laplacian is 'difference' or 'brookshaw', not '" +
+                                laplacian_of(c) + "' (formula '" + c.formula + "')");
+  const std::string s = solver_of(c);
+  bool known = false;
+  for (auto n : solver_names()) known |= (n == s);
+  if (!known) throw std::invalid_argument("unknown solver '" + s + "' (sphv list solvers)");
+  if (c.field != "thesis-block" && c.field != "hodge-trig")
+    throw std::invalid_argument("projection field must be 'thesis-block' or 'hodge-trig', not '" +
+                                c.field + "'");
+  if (c.field == "thesis-block" && c.dim != 2)
+    throw std::invalid_argument("the thesis's case is 2D");
+}
+
+template <int D>
+std::vector<ResultRow> scored(const CaseSpec& c, const LevelGeometry<D>& g, const std::string& quantity,
+                              const std::vector<double>& err) {
+  CaseSpec s = c;
+  s.field = c.field + ":" + quantity;
+  s.formula = laplacian_of(c) + "+" + solver_of(c);
+  return error_rows<D>(s, g, err);
+}
+
+template <int D>
+std::vector<ResultRow> run(const CaseSpec& c, const LevelGeometry<D>& g) {
+  const auto& ps = g.ps;
+  const std::size_t n = ps.size();
+  const bool thesis = c.field == "thesis-block";
+  std::vector<Vec<D>> w(n, Vec<D>::Zero());
+  if (thesis) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps.is_fluid(i) && std::abs(ps.x[i][0] - 0.5) < kBlockHalfWidth &&
+          std::abs(ps.x[i][1] - 0.5) < kBlockHalfWidth)
+        w[i][0] = kBlockSpeed;
+  } else {
+    const Hodge& H = hodge(D);
+    for (std::size_t i = 0; i < n; ++i) w[i] = H.v<D>(ps.x[i]) + H.q.gradient<D>(ps.x[i]);
+  }
+  ProjectionOptions opt;
+  opt.laplacian = *parse_laplacian_formula(laplacian_of(c));
+  opt.solver = solver_of(c);
+  if (c.params.contains("tolerance")) opt.solver_options.tolerance = c.params["tolerance"].get<double>();
+  const ProjectionResult<D> r = project(g.disc, std::span<const Vec<D>>(w), opt);
+  const bool ok = r.report.converged;
+
+  std::vector<ResultRow> rows;
+  auto add = [&](const std::string& quantity, const std::vector<double>& err) {
+    auto part = scored<D>(c, g, quantity, ok ? err : std::vector<double>(n, kNaN));
+    rows.insert(rows.end(), part.begin(), part.end());
+  };
+  std::vector<double> e(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) e[i] = std::abs(r.div_before[i]);
+  add("div_before", e);
+  for (std::size_t i = 0; i < n; ++i) e[i] = std::abs(r.div_after[i]);
+  add("div_after", e);
+  if (thesis) return rows;
+
+  const Hodge& H = hodge(D);
+  std::vector<double> q_exact(n);
+  for (std::size_t i = 0; i < n; ++i) q_exact[i] = H.q.value<D>(ps.x[i]);
+  remove_fluid_mean(ps, std::span<double>(q_exact));
+  for (std::size_t i = 0; i < n; ++i) e[i] = std::abs(r.q[i] - q_exact[i]);
+  add("q", e);
+  for (std::size_t i = 0; i < n; ++i) e[i] = (r.grad_q[i] - H.q.gradient<D>(ps.x[i])).norm();
+  add("gradq", e);
+  for (std::size_t i = 0; i < n; ++i) e[i] = (r.v[i] - H.v<D>(ps.x[i])).norm();
+  add("v", e);
+  return rows;
+}
+
+std::vector<std::string> all_formulas(const std::string& op) {
+  std::vector<std::string> out;
+  if (op == "projection")
+    for (const char* s : {"cgnr", "spqr", "cholmod"})
+      for (const char* lap : {"difference", "brookshaw"}) out.push_back(std::string(lap) + "+" + s);
+  return out;
+}
+
+const CaseRegistration kRegistration{CaseKind{
+    "projection",
+    "the Helmholtz-Hodge projection (method.md §4): the thesis's case and an exact decomposition",
+    validate, run<2>, run<3>, all_formulas}};
+
+using nlohmann::json;
+
+json sweep(int dim, json kernels, json layouts, json paths, const char* field,
+           std::vector<std::string> solvers) {
+  json formulas = json::array();
+  for (const auto& s : solvers)
+    for (const char* lap : {"difference", "brookshaw"}) formulas.push_back(std::string(lap) + "+" + s);
+  return {{"kind", "projection"},
+          {"dim", dim},
+          {"kernels", kernels},
+          {"layouts", layouts},
+          {"band", {true}},
+          {"paths", paths},
+          {"operators",
+           json::array({{{"operator", "projection"},
+                         {"formulas", formulas},
+                         // The expression is not used by this kind (the field is built in);
+                         // the study schema asks for one.
+                         {"fields", json::array({{{"name", field}, {"expr", dim == 2 ? "0;0" : "0;0;0"}}})}}})}};
+}
+
+}  // namespace
+
+json projection_study_sweeps(bool quick) {
+  const json lattice = {{"layout", "lattice"}};
+  const json jittered = {{"layout", "jittered"}, {"jitter", 0.3}, {"seed", 2}};
+  // The thesis's level (19 cells, h = 3.8 dx = 0.2) and two refinements at its h/dx.
+  const json thesis_path = json::array({{{"path", "fixed-ratio"}, {"ratio", 3.8}, {"cells", {19, 27, 38}}}});
+  json sweeps = json::array();
+  sweeps.push_back(sweep(2, {"poly6"}, {lattice}, thesis_path, "thesis-block",
+                         quick ? std::vector<std::string>{"spqr"}
+                               : std::vector<std::string>{"cgnr", "spqr", "cholmod"}));
+  if (quick) {
+    sweeps.push_back(sweep(2, {"poly6"}, {lattice},
+                           json::array({{{"path", "fixed-ratio"}, {"ratio", 3}, {"cells", {10, 14, 20}}}}),
+                           "hodge-trig", {"spqr"}));
+    return sweeps;
+  }
+  const json paths2 = json::array({{{"path", "fixed-ratio"}, {"ratio", 3}, {"cells", {10, 14, 20, 28, 40}}},
+                                   {{"path", "fixed-ratio"}, {"ratio", 4}, {"cells", {10, 14, 20, 28, 40}}},
+                                   {{"path", "fixed-h"}, {"h", 0.2}, {"cells", {10, 14, 20, 28, 40}}},
+                                   {{"path", "h-sqrt-dx"}, {"c", 0.5}, {"cells", {16, 25, 36, 49}}}});
+  sweeps.push_back(sweep(2, {"poly6", "wendland-c2", "cubic"}, {lattice, jittered}, paths2, "hodge-trig", {"spqr"}));
+  sweeps.push_back(sweep(3, {"poly6", "wendland-c2"}, {lattice},
+                         json::array({{{"path", "fixed-ratio"}, {"ratio", 2.5}, {"cells", {6, 8, 10}}}}),
+                         "hodge-trig", {"spqr"}));
+  return sweeps;
+}
+
+}  // namespace sphv::harness

@@ -1,0 +1,19 @@
+#pragma once
+// Case kind "projection" (projection_cases.cpp): the Helmholtz–Hodge
+// projection of method.md §4 in the results table. This header gives the
+// study sweeps that put its cases into a study (the built-in studies splice
+// them in; a user's study can write the same JSON).
+#include <nlohmann/json.hpp>
+
+namespace sphv::harness {
+
+/// Sweeps (study.hpp schema) of the projection cases:
+///  - the thesis's case (19 x 19, h = 0.2, poly6, central block at (0.5, 0)),
+///    both Laplacians, solvers cgnr, spqr, cholmod;
+///  - the analytic decomposition (field "hodge-trig") on the unit square by
+///    Laplacian, kernel, path and layout (lattice, 0.3-jittered), solver spqr;
+///  - its 3D analogue.
+/// `quick`: the thesis's case and one small analytic path only.
+nlohmann::json projection_study_sweeps(bool quick);
+
+}  // namespace sphv::harness
