@@ -209,20 +209,30 @@ def _velocity_section(path, stage, out_dir):
     if path is None:
         return out + ["No velocity-field CSV was found, so there are no quiver plots "
                       "(pass `--velocity-field CSV`).", ""]
-    data = velocity_field.load(path)
-    quiver = os.path.join(out_dir, "figures", "velocity-thesis-case.png")
+    names = velocity_field.variants(path)
+    for variant in names:
+        out += _velocity_variant(path, variant, stage, out_dir, len(names) > 1)
+    return out
+
+
+def _velocity_variant(path, variant, stage, out_dir, several):
+    data = velocity_field.load(path, variant)
+    suffix = f"-{variant}" if variant else ""
+    out = [f"### With the {variant} Laplacian", ""] if several else []
+    quiver = os.path.join(out_dir, "figures", f"velocity-thesis-case{suffix}.png")
     velocity_field.quiver_figure(data, stage.temp_path_for(quiver))
     origin = (" The velocity before is reconstructed as w = v + ∇q (exact: v = w − ∇q on every "
               "particle)." if data["before_from_gradq"] else "")
     counts = (f"{sum(data['fluid'])} fluid particles, {len(data['x']) - sum(data['fluid'])} boundary "
               "particles" if data["has_kind"] else f"{len(data['x'])} particles")
-    out += [f"From `{os.path.basename(path)}` ({counts}).{origin}{_solve_report_text(path)}", "",
-            "![velocity before and after](figures/velocity-thesis-case.png)", ""]
-    divergence = os.path.join(out_dir, "figures", "divergence-thesis-case.png")
+    out += [f"From `{os.path.basename(path)}`{f' ({variant} Laplacian columns)' if variant else ''} "
+            f"({counts}).{origin}{'' if variant else _solve_report_text(path)}", "",
+            f"![velocity before and after](figures/velocity-thesis-case{suffix}.png)", ""]
+    divergence = os.path.join(out_dir, "figures", f"divergence-thesis-case{suffix}.png")
     tmp = stage.temp_path_for(divergence)
     if velocity_field.divergence_figure(data, tmp):
         numbers = velocity_field.summary(data)
-        out += ["![divergence before and after](figures/divergence-thesis-case.png)", "",
+        out += [f"![divergence before and after](figures/divergence-thesis-case{suffix}.png)", "",
                 f"| over {'fluid particles' if data['has_kind'] else 'all particles (no kind column)'} "
                 "| max \\|∇·\\| | rms ∇· |", "|---|---|---|"]
         for key, label in (("div_before", "before (w)"), ("div_after", "after (v)")):

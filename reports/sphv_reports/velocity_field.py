@@ -18,7 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from .errors import InputError  # noqa: E402
 
-BEFORE_COLUMNS = (("w_x", "w_y"), ("u", "v"), ("u_before", "v_before"), ("before_x", "before_y"))
+BEFORE_COLUMNS = (("w_x", "w_y"), ("u_before", "v_before"), ("u", "v"), ("before_x", "before_y"))
 AFTER_COLUMNS = (("v_x", "v_y"), ("u_after", "v_after"), ("after_x", "after_y"))
 FIG_DPI = 110
 ARROW_SPACINGS = 1.6
@@ -32,16 +32,33 @@ def _pair(header, candidates):
     return None
 
 
-def load(path):
-    """{'x','y','before','after','fluid', optional 'div_before','div_after'} lists; InputError if malformed."""
+def _read(path):
     try:
         with open(path, newline="", encoding="utf-8") as f:
             lines = [l for l in f if not l.lstrip().startswith("#")]
     except OSError as e:
         raise InputError(f"{path}: cannot read velocity field: {e.strerror}") from None
-    reader = csv.DictReader(lines)
+    return csv.DictReader(lines)
+
+
+def variants(path):
+    """The Laplacians of a CSV with one 'after' per Laplacian (u_after_NAME, v_after_NAME[,
+    div_after_NAME], as verification/crosscheck/projection_thesis_field.py writes), else [None]."""
+    header = _read(path).fieldnames or []
+    names = [c[len("u_after_"):] for c in header if c.startswith("u_after_")]
+    return [n for n in names if f"v_after_{n}" in header] or [None]
+
+
+def load(path, variant=None):
+    """{'x','y','before','after','fluid', optional 'div_before','div_after'} lists; InputError if
+    malformed. `variant` picks one Laplacian's columns (see variants())."""
+    reader = _read(path)
     header = reader.fieldnames or []
     before, after = _pair(header, BEFORE_COLUMNS), _pair(header, AFTER_COLUMNS)
+    div_after = "div_after"
+    if variant is not None:
+        after = _pair(header, ((f"u_after_{variant}", f"v_after_{variant}"),))
+        div_after = f"div_after_{variant}"
     gradq = _pair(header, (("gradq_x", "gradq_y"),))
     if "x" not in header or "y" not in header or after is None or (before is None and gradq is None):
         raise InputError(f"{path}: a velocity-field CSV needs x, y, the velocity after (v_x, v_y) and "
@@ -65,10 +82,10 @@ def load(path):
         data["after"].append(v)
         kind = (raw.get("kind") or "fluid").strip()
         data["fluid"].append(kind in ("fluid", "0"))
-        for c in ("div_before", "div_after"):
+        for key, c in (("div_before", "div_before"), ("div_after", div_after)):
             if c in header:
                 try:
-                    data[c].append(float(raw[c]))
+                    data[key].append(float(raw[c]))
                 except (TypeError, ValueError):
                     raise InputError(f"{path}: row {line}: '{c}' is not a number") from None
     if not data["x"]:

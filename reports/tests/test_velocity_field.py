@@ -47,6 +47,18 @@ class VelocityField(unittest.TestCase):
         # The summary is over fluid particles only: the boundary's 50 does not count.
         self.assertEqual(velocity_field.summary(data)["div_before"], (2.0, 2.0))
 
+    def test_one_after_per_laplacian(self):
+        # The layout of verification/crosscheck/projection_thesis_field.py.
+        path = self.write("x,y,kind,u_before,v_before,u_after_difference,v_after_difference,div_before,"
+                          "div_after_difference,u_after_brookshaw,v_after_brookshaw,div_after_brookshaw\n"
+                          "0.1,0.1,fluid,0.5,0,0.4,0.1,2,1,0.3,0.2,0.5\n")
+        self.assertEqual(velocity_field.variants(path), ["difference", "brookshaw"])
+        d = velocity_field.load(path, "brookshaw")
+        self.assertEqual((d["before"], d["after"], d["div_after"]), ([(0.5, 0.0)], [(0.3, 0.2)], [0.5]))
+        d = velocity_field.load(path, "difference")
+        self.assertEqual((d["after"], d["div_after"]), ([(0.4, 0.1)], [1.0]))
+        self.assertEqual(velocity_field.variants(self.write("x,y,u,v,v_x,v_y\n0,0,1,1,1,1\n")), [None])
+
     def test_figures_are_png(self):
         path = self.write("x,y,w_x,w_y,v_x,v_y,div_before,div_after\n"
                           + "".join(f"{i / 4},{j / 4},{0.5 if i == j else 0},0,0.1,0.2,{i - j},0.01\n"
