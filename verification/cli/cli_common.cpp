@@ -93,12 +93,37 @@ ReadySet<D>::ReadySet(ParticleData<D> data, KernelType type, double h)
 template struct ReadySet<2>;
 template struct ReadySet<3>;
 
+namespace {
+// A fluid particle whose only neighbour is itself has empty SPH sums: its
+// projection row is zero (a second null vector of A) and its corrected
+// gradient's matrix is singular. Refused like any other impossible input
+// (issue #8), naming the particle, rather than giving silent nan or a
+// meaningless q.
+template <int D>
+void refuse_lone_fluid_particles(const ReadySet<D>& s, const std::filesystem::path& path, double h) {
+  for (std::size_t i = 0; i < s.ps.size(); ++i)
+    if (s.ps.is_fluid(i) && s.nl.row(i).size() <= 1) {
+      std::ostringstream where;
+      where.precision(17);
+      for (int k = 0; k < D; ++k) where << (k ? ", " : "") << s.ps.x[i][k];
+      throw ParticleFileError(path.string() + ": fluid particle " + std::to_string(i + 1) + " at (" +
+                              where.str() + ") has no neighbour within h = " + std::to_string(h) +
+                              " (every SPH sum over it would be empty)");
+    }
+}
+}  // namespace
+
 AnyReadySet load_particles(const std::filesystem::path& path, KernelType kernel, double h) {
   check_support_radius(h);
   AnyParticleData data = read_particles(path);
-  if (auto* d2 = std::get_if<ParticleData<2>>(&data))
-    return std::make_unique<ReadySet<2>>(std::move(*d2), kernel, h);
-  return std::make_unique<ReadySet<3>>(std::move(std::get<ParticleData<3>>(data)), kernel, h);
+  if (auto* d2 = std::get_if<ParticleData<2>>(&data)) {
+    auto s = std::make_unique<ReadySet<2>>(std::move(*d2), kernel, h);
+    refuse_lone_fluid_particles(*s, path, h);
+    return s;
+  }
+  auto s = std::make_unique<ReadySet<3>>(std::move(std::get<ParticleData<3>>(data)), kernel, h);
+  refuse_lone_fluid_particles(*s, path, h);
+  return s;
 }
 
 void ResultTable::add(std::string name, std::vector<double> values) {

@@ -9,6 +9,7 @@
 set(SPHV_BAD_DIR "${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs")
 set(SPHV_BAD_WORK "${CMAKE_CURRENT_BINARY_DIR}/bad_input")
 set(SPHV_BAD_EXE "$<TARGET_FILE:sphv_cli>")
+file(MAKE_DIRECTORY "${SPHV_BAD_WORK}")
 
 # sphv_bad_input(NAME ARGS REGEX [EXIT n] [OUT file] [ABSENT p...] [UNCHANGED p...]
 #                [SHELL cmd] [ALLOW_SUCCESS] [LABELS l...] [TIMEOUT s])
@@ -165,3 +166,51 @@ sphv_bad_input(interrupt_verify_sigint
   SHELL "'@SPHV@' verify --study default --quiet --out '@W@/out' & pid=$!; sleep 2; kill -INT $pid; wait $pid"
   EXIT 130 OUT "out/results.csv" ABSENT "@W@/out/results.json"
   REGEX "sphv: interrupted; unfinished output files removed")
+
+# ---- neighbourless particles -----------------------------------------------------
+# isolated_particle.csv: the 5x5 lattice plus one particle at (10, 10).
+sphv_bad_input(eval_fluid_particle_without_neighbours ARGS "${EVAL} '@D@/isolated_particle.csv'"
+  EXIT 1 REGEX "isolated_particle.csv: fluid particle 26 at \\(10, 10\\) has no neighbour within h")
+
+# ---- the projection (sphv project) ------------------------------------------------
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/../cli/cmd_project.cpp")
+  set(PROJECT_GOOD "project --particles '@D@/good_2d_velocity.csv' --kernel poly6 --h 0.3 --out '@W@/R.csv' --report '@W@/S.json'")
+  # Non-convergence is a status, not a result: exit 3, the status, the
+  # iteration count and the residual reached, and neither output file.
+  sphv_bad_input(project_not_converged ARGS "${PROJECT_GOOD} --max-iterations 1" EXIT 3
+    ABSENT "@W@/S.json"
+    REGEX "solver cgnr did not converge \\(not-converged\\): CGNR reached the iteration limit 1 with normal residual [0-9.e+-]+.*no output written")
+  # Gauss-Seidel on the thesis's rows (not an M-matrix, method.md §6): a
+  # boundary row of band_2d.csv (10x10 fluid, band of width h) has a zero
+  # diagonal, so the sweep cannot even start.
+  sphv_bad_input(project_gauss_seidel_zero_diagonal
+    ARGS "project --particles '@D@/band_2d.csv' --kernel poly6 --h 0.2 --velocity 'x*y;-y' --solver gauss-seidel --out '@W@/R.csv'"
+    EXIT 3 REGEX "solver gauss-seidel did not converge \\(numerical-issue\\): Gauss-Seidel: zero diagonal entry a_ii at row [0-9]+")
+  sphv_bad_input(project_unknown_solver ARGS "${PROJECT_GOOD} --solver conjugate-gradient" EXIT 2
+    ABSENT "@W@/S.json" REGEX "--solver: conjugate-gradient not in \\{cgnr,gauss-seidel")
+  sphv_bad_input(project_unknown_laplacian ARGS "${PROJECT_GOOD} --laplacian basic" EXIT 2
+    ABSENT "@W@/S.json" REGEX "--laplacian: basic not in \\{difference,brookshaw\\}")
+  sphv_bad_input(project_negative_tolerance ARGS "${PROJECT_GOOD} --tol -1" EXIT 2
+    ABSENT "@W@/S.json" REGEX "--tol must be a finite number > 0")
+  sphv_bad_input(project_without_velocity
+    ARGS "project --particles '@D@/good_2d.csv' --kernel poly6 --h 0.3 --out '@W@/R.csv'" EXIT 2
+    REGEX "no velocity: give --velocity")
+  sphv_bad_input(project_fluid_particle_without_neighbours
+    ARGS "project --particles '@D@/isolated_particle.csv' --kernel poly6 --h 0.3 --velocity 'x;y' --out '@W@/R.csv'"
+    EXIT 1 REGEX "fluid particle 26 at \\(10, 10\\) has no neighbour within h")
+  sphv_bad_input(project_vector_field_2d_on_3d_file
+    ARGS "project --particles '@D@/good_3d.csv' --kernel poly6 --h 0.25 --velocity 'x;y' --out '@W@/R.csv'"
+    EXIT 2 REGEX "--velocity: .*a 3D field needs 3 components")
+  # SIGINT while the solver works on 11664 unknowns (minutes of CGNR).
+  sphv_bad_input(interrupt_project_sigint
+    SHELL "'@SPHV@' layout --dx 0.01 --band 0.04 --kernel poly6 --h 0.04 --out big.csv 2>/dev/null && { '@SPHV@' project --particles big.csv --kernel poly6 --h 0.04 --velocity 'x*y;-y' --out '@W@/R.csv' --report '@W@/S.json' & pid=$!; sleep 2; kill -INT $pid; wait $pid; }"
+    EXIT 130 ABSENT "@W@/S.json" REGEX "sphv: interrupted; unfinished output files removed")
+
+  # The explicit opt-in: --accept-unconverged writes the last iterate, says so
+  # on stderr, and the report records converged = false with its residual.
+  add_test(NAME bad_input.project_accept_unconverged_is_explicit
+    COMMAND /bin/sh -c "rm -rf accept && mkdir accept && cd accept && '$<TARGET_FILE:sphv_cli>' project --particles '${SPHV_BAD_DIR}/good_2d_velocity.csv' --kernel poly6 --h 0.3 --max-iterations 1 --accept-unconverged --out R.csv --report S.json 2> err.txt && grep -q 'writing the last iterate (--accept-unconverged)' err.txt && grep -q '\"converged\": false' S.json && grep -q '\"iterations\": 1,' S.json && grep -q '\"final_residual\"' S.json && grep -q 'NOT converged' R.csv"
+    WORKING_DIRECTORY "${SPHV_BAD_WORK}")
+  set_tests_properties(bad_input.project_accept_unconverged_is_explicit PROPERTIES
+    LABELS "unit;bad-input")
+endif()
