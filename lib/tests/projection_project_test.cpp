@@ -70,6 +70,7 @@ TEST(ProjectionProject, LeastSquaresSolversGiveTheSameV) {
     // checks that report).
     for (const char* name : {"cgnr", "cholmod", "bicgstab"}) {
       o.solver = name;
+      o.solver_options.tolerance = 1e-13;  // as solvers_test.cpp, for CGNR's q
       const auto r = project(*s.d, std::span<const Vec<2>>(s.w), o);
       ASSERT_TRUE(r.report.converged) << name << ": " << r.report.message;
       double dmax = 0.0;

@@ -172,7 +172,7 @@ void setup(CLI::App& parent) {
       ->check(CLI::IsMember({"difference", "brookshaw"}));
   app->add_option("--solver", o->solver, "linear solver: " + solver_list() + " (default cgnr)")
       ->check(CLI::IsMember(solver_names()));
-  app->add_option("--tol", o->tol, "solver tolerance on its convergence measure (default 1e-13)");
+  app->add_option("--tol", o->tol, "solver tolerance on its convergence measure (default 1e-12)");
   app->add_option("--max-iterations", o->max_iterations, "iteration cap (0: the solver's default)");
   app->add_option("--out", o->out, "result CSV (written atomically)")->required();
   app->add_option("--report", o->report, "solve report JSON (written atomically)");

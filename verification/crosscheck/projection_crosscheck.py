@@ -26,6 +26,12 @@ import numpy as np
 RELATIVE_AGREEMENT = 1e-6     # issue #4 "Must show"
 BROOKSHAW_ETA2 = 0.01         # method.md §3: eta^2 = 0.01 h^2
 SOLVERS = ["cgnr", "spqr", "cholmod"]
+# CGNR's stopping test is the normal-equation residual, blind to A's near-null
+# modes: at sphv's default tolerance (1e-12) its q differs from the
+# least-squares q by 2e-6 on the thesis's case with Brookshaw rows (v and the
+# divergences agree to < 1e-6); at 1e-13 by < 2e-7. The direct solvers run at
+# the default.
+EXTRA_ARGS = {"cgnr": ["--tol", "1e-13"]}
 LAPLACIANS = ["difference", "brookshaw"]
 
 
@@ -215,7 +221,7 @@ def main():
                 out = os.path.join(work, f"{name}_{lap}_{solver}.csv")
                 rep = os.path.join(work, f"{name}_{lap}_{solver}.json")
                 cmd = [sphv, "project", "--particles", pfile, "--kernel", kname, "--h", repr(h),
-                       "--laplacian", lap, "--solver", solver, "--out", out, "--report", rep]
+                       "--laplacian", lap, "--solver", solver, "--out", out, "--report", rep] + EXTRA_ARGS.get(solver, [])
                 p = subprocess.run(cmd, capture_output=True, text=True)
                 tag = f"{name}/{lap}/{solver}"
                 if p.returncode != 0:

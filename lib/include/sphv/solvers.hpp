@@ -61,9 +61,11 @@ std::string_view measure_name(ConvergenceMeasure m);
 /// case) make q sensitive: with the normal-equation measure q's error can be
 /// cond(A)^2 times the measure. On the thesis's case CGNR stopped at 1e-8
 /// differs from the least-squares q by 25-50% (v by 1-2%), at 1e-12 by
-/// 1.5e-6, at 1e-13 by 5e-8: 1e-13 is what the 1e-6 agreement of issue #4
-/// needs, and every least-squares solver reaches it (CGNR in ~20 N iterations).
-inline constexpr double kDefaultSolverTolerance = 1e-13;
+/// 1.5e-6 (2-norm), at 1e-13 by 5e-8. Lower is not reachable in general: the
+/// normal residual of SPQR's least-squares solution floors at ~2e-13 for
+/// N ~ 2000 (it grows with cond(A)). 1e-12 is the compromise; the
+/// cross-check and the thesis's case pass --tol 1e-13 to CGNR.
+inline constexpr double kDefaultSolverTolerance = 1e-12;
 
 struct SolverOptions {
   double tolerance = kDefaultSolverTolerance;
