@@ -264,7 +264,17 @@ std::vector<double> TimeStepper<D>::solve_projection(const std::vector<Vec<D>>& 
     diag.solver_measure = rep.measured;
     diag.solver_converged = rep.converged;
     diag.solve_seconds = rep.setup_seconds + rep.solve_seconds;
-    if (!rep.converged && opt_.stop_on_solver_failure)
+    if (!rep.converged && normal && q.allFinite()) {
+      // The stepper's criterion is the tolerance on the whole q's measure,
+      // |A^T (A q - b)| <= tol |A^T b|. A solver may refuse a correction for
+      // a stricter reason of its own (cholmod also wants its refinement
+      // steps to settle to 1e-10 of the correction, which a small warm-start
+      // correction near steady state need not do); the measure decides.
+      const SparseMatrixR& Am = fixed && fixed_solver_ ? fixed_A_ : sys.A;
+      const double m = (Am.transpose() * (Am * q - sys.b)).norm();
+      if (m <= tol * full) diag.solver_converged = true;
+    }
+    if (!diag.solver_converged && opt_.stop_on_solver_failure)
       throw SolveFailure("step " + std::to_string(step_ + 1) + " (t = " + num(t_) + "): solver " +
                          rep.solver + " did not converge: " + rep.message);
   }

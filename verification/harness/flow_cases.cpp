@@ -10,7 +10,8 @@
 // "t_end" and "re". A run that blows up (FlowError, SolveFailure) gives NaN
 // errors, so a check fails on it rather than passing silently.
 //
-// Rows (region "all"; errors are absolute, on the velocity scale U = 1):
+// Rows (region "all"; errors are absolute, on the velocity scale U = 1); the
+// `case` column is the case's name plus "/<quantity>":
 //   taylor-green/decay-rate     linf: |lambda - 16 pi^2 nu| / (16 pi^2 nu), fitted lambda
 //   taylor-green/energy         linf: max_t |E/E_exact - 1|
 //   poiseuille/u                l2, linf: worst over the sample times of the profile error
@@ -95,7 +96,9 @@ std::vector<ResultRow> run(const CaseSpec& c, const LevelGeometry<2>& g) {
   auto add = [&](const std::string& field, const char* norm, double error) {
     ResultRow row;
     row.study = c.study;
-    row.case_name = c.name();
+    // One convergence sequence per quantity: the runner pairs levels by
+    // (case, region, norm), so the quantity is part of the case name.
+    row.case_name = c.name() + "/" + field.substr(field.find('/') + 1);
     row.op = c.op;
     row.formula = c.formula;
     row.kernel = std::string(kernel_name(c.kernel));

@@ -41,14 +41,21 @@ std::string FlowSettings::variant() const {
 FlowSettings default_settings(const std::string& problem) {
   FlowSettings s;
   s.problem = problem;
+  // Periodic problems use the thesis's difference Laplacian (second order on
+  // a lattice: 0.9% decay-rate error at n = 32, against 6% for Brookshaw's,
+  // whose eta^2 = 0.01 h^2 lowers the Laplacian by 5.5% at h = 3 dx; README
+  // "Flows"). The cavity needs Brookshaw's: with walls the difference
+  // Laplacian's explicit viscous step grows without bound at the lid corners.
   if (problem == "taylor-green") {
     s.re = 100.0;
     s.n = 32;
     s.t_end = 1.0;
+    s.viscous_laplacian = s.projection_laplacian = LaplacianFormula::Difference;
   } else if (problem == "poiseuille") {
     s.re = 10.0;
     s.n = 20;
     s.t_end = 5.0;
+    s.viscous_laplacian = s.projection_laplacian = LaplacianFormula::Difference;
   } else if (problem == "cavity") {
     // Measured (README "Flows"): n = 40 reaches Ghia within 0.01 RMS by
     // t = 20 in about 30 s on one core; the flow is steady to 1e-4 by then.

@@ -56,8 +56,9 @@ struct FlowSettings {
 };
 
 /// The defaults of `problem` (throws std::invalid_argument for an unknown one):
-/// taylor-green n 32, t_end 1; poiseuille Re 10, n 20, t_end 5; cavity n 40,
-/// t_end 20; thesis-block: the thesis's method (Lagrangian, difference
+/// Eulerian particles, cholmod, wendland-c2, h = 3 dx, and
+/// taylor-green n 32, t_end 1, difference Laplacians; poiseuille Re 10, n 20,
+/// t_end 5, difference Laplacians; cavity n 40, t_end 20, Brookshaw Laplacians; thesis-block: the thesis's method (Lagrangian, difference
 /// Laplacians, cgnr, poly6, h = 0.2 on 19 x 19), 300 steps' worth.
 FlowSettings default_settings(const std::string& problem);
 

@@ -90,7 +90,7 @@ elif check == "taylor-green-convergence":
         run(["taylor-green", "--n", str(n), "--out", d, "--quiet"])
         errs.append(summary(d)["metrics"]["decay_rate_rel_error"])
     print("decay-rate relative errors n=16,32,64:", errs)
-    expect(errs[0] < 0.05, f"n=16 error {errs[0]} (5% claim)")
+    expect(errs[1] < 0.02, f"n=32 error {errs[1]} (claim: 2%; measured 0.93%)")
     expect(errs[1] < errs[0] and errs[2] < errs[1], f"errors fall with n: {errs}")
 elif check == "thesis-block":
     # The better variant must keep the block incompressible for 400 steps.
