@@ -135,7 +135,8 @@ def convergence_figure(series, operator, variable, path_png):
                 xs = [p[0] for p in pts]
                 ys = [max(p[1], EXACT_PLOT_FLOOR) for p in pts]
                 exact = all(p[1] <= EXACT_ERROR for p in pts)
-                color, marker, linestyle, size = FORMULA_STYLES.get(formula, DEFAULT_STYLE)
+                # "laplacian+solver" (projection rows) is styled by its Laplacian
+                color, marker, linestyle, size = FORMULA_STYLES.get(formula.split("+")[0], DEFAULT_STYLE)
                 label = formula_label(formula, operator)
                 label = formula if label == formula else f"{formula} ({label})"
                 if exact:
