@@ -18,3 +18,14 @@ sphv_simulate_test(help help unit)
 sphv_simulate_test(cavity_default_meets_ghia cavity-default slow)
 sphv_simulate_test(taylor_green_convergence taylor-green-convergence slow)
 sphv_simulate_test(thesis_block thesis-block slow)
+
+# The flow cases in the results table (interfaces.md "Study results", operator
+# "flow"): the short study in `quick`, the full one `slow`.
+add_test(NAME simulate.flow_study_quick
+         COMMAND $<TARGET_FILE:sphv_cli> verify --study ${CMAKE_CURRENT_LIST_DIR}/flow_study_quick.json
+                 --out ${_sphv_sim_out}/flow_study_quick)
+set_tests_properties(simulate.flow_study_quick PROPERTIES LABELS "quick" ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME simulate.flow_study_full
+         COMMAND $<TARGET_FILE:sphv_cli> verify --study ${CMAKE_CURRENT_LIST_DIR}/flow_study_full.json
+                 --out ${_sphv_sim_out}/flow_study_full)
+set_tests_properties(simulate.flow_study_full PROPERTIES LABELS "slow" ENVIRONMENT "OMP_NUM_THREADS=1")
