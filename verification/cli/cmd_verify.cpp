@@ -36,7 +36,8 @@ struct VerifyOptions {
   std::string baselines = std::string(SPHV_SOURCE_DIR) + "/verification/baselines";
   std::string print_study;
   std::string mutate;
-  bool check = false, update_baselines = false, quiet = false, no_tables = false;
+  bool check = false, update_baselines = false, quiet = false, no_tables = false,
+       all_checks = false;
 };
 
 // A one-line progress bar on stderr, only when stderr is a terminal.
@@ -93,7 +94,7 @@ void run(const VerifyOptions& o) {
   write_results_csv(dir / "results.csv", res.rows);
   write_results_json(dir / "results.json", study, res.rows, extra);
   if (!o.quiet && !o.no_tables) print_convergence_tables(std::cout, res.rows);
-  if (!o.quiet) print_check_summary(std::cout, checks, /*failures_only=*/!o.check);
+  if (!o.quiet || o.check) print_check_summary(std::cout, checks, o.all_checks ? false : true);
   std::cerr << fmt::format("sphv verify: {} rows in {:.1f} s; wrote {} and {}\n", res.rows.size(),
                            res.seconds, (dir / "results.csv").string(),
                            (dir / "results.json").string());
@@ -136,6 +137,8 @@ const Registration kReg{"verify", [](CLI::App& app) {
   cmd->add_option("--baselines", o->baselines, "baseline directory")->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress bar, tables or check summary");
   cmd->add_flag("--no-tables", o->no_tables, "no per-case convergence tables on stdout");
+  cmd->add_flag("--all-checks", o->all_checks,
+                "print every check outcome (PASS and FAIL), not only failures");
   cmd->add_option("--print-study", o->print_study, "print a built-in study document and exit");
   // Developer option (hidden: empty group): run with a deliberately wrong
   // formula to prove the checks fail (harness/mutants.hpp, tests/verify.cmake).

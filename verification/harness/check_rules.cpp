@@ -51,6 +51,20 @@ bool is_trig(const ResultRow& m) {
   return builtin(m, "trig", "sin(pi*x)*sin(pi*y)", "sin(pi*x)*sin(pi*y)*sin(pi*z)");
 }
 double constant_value(const ResultRow& m) { return std::stod(m.field.substr(9)); }
+// The basic Laplacian has no value with spiky (formula_undefined): NaN rows, judged by no rule.
+bool undefined(const ResultRow& m) {
+  const auto k = parse_kernel(m.kernel);
+  const auto f = parse_laplacian_formula(m.formula);
+  return m.op == "laplacian" && k && f && formula_undefined(*f, *k).has_value();
+}
+// Kernels that are smooth (at least C^1 with W(h) = W'(h) = 0) at the support
+// edge and have W'(0) = 0. The truncated Gaussian jumps at r = h (W(h) =
+// sigma e^-9): on a lattice with integer h/dx, whether a neighbour at exactly
+// r = h counts is decided by roundoff, so no lattice prediction holds for it;
+// spiky has a cusp at r = 0 (W'(0) != 0). Both converge to the smoothed
+// operator more slowly under fixed-h refinement, as Quinlan et al. (2006)
+// predict for kernels of low smoothness; their numbers are reported, not judged.
+bool smooth_kernel(const ResultRow& m) { return m.kernel != "gaussian" && m.kernel != "spiky"; }
 
 // max |f| over the unit box, for the roundoff bound.
 double field_scale(const ResultRow& m) {
@@ -472,7 +486,7 @@ std::vector<CheckRule> make_rules() {
         "Quinlan, Basa & Lastiwka 2006 (method.md §6); lattice sum"},
        [](const ResultRow& m) {
          return m.op == "gradient" && m.formula == "difference" && is_linear(m) &&
-                m.layout == "lattice" && m.path == "fixed-ratio";
+                m.layout == "lattice" && m.path == "fixed-ratio" && m.kernel != "gaussian";
        },
        [](const CaseView& v, const CaseTable&) {
          const ResultRow& m = *v.meta;
@@ -494,7 +508,7 @@ std::vector<CheckRule> make_rules() {
                 (m.formula == "difference" || (m.formula == "brookshaw" && m.band)) &&
                 (builtin(m, "quadratic", "x^2 + y^2", "x^2 + y^2 + z^2") ||
                  builtin(m, "quadratic-abc", "3*x^2 + 2*y^2 + 5", "3*x^2 + 2*y^2 + z^2 + 5")) &&
-                m.layout == "lattice" && m.path == "fixed-ratio";
+                m.layout == "lattice" && m.path == "fixed-ratio" && m.kernel != "gaussian";
        },
        [](const CaseView& v, const CaseTable&) {
          const ResultRow& m = *v.meta;
@@ -513,12 +527,14 @@ std::vector<CheckRule> make_rules() {
 
   rules.push_back(
       {{"basic-laplacian-diverges-like-h-2",
-        "BLAF is not invariant under f -> f + C: on a lattice at fixed h/dx its error grows like "
-        "h^-2 (f_i sum_j V_j lapW_ij, a lattice constant over h^2)",
+        "BLAF is not invariant under f -> f + C: on a square lattice at fixed h/dx its error "
+        "grows like h^-2 (f_i sum_j V_j lapW_ij, a lattice constant over h^2; the hexagonal "
+        "lattice, whose row spacing is rounded to fit the box, is not exactly scale-invariant "
+        "and is reported, not judged)",
         "method.md §3; Quinlan, Basa & Lastiwka 2006 (method.md §6)"},
        [](const ResultRow& m) {
-         return m.op == "laplacian" && m.formula == "basic" && m.band && !jittered(m) &&
-                m.path == "fixed-ratio" && m.field != "exp-cos";
+         return m.op == "laplacian" && m.formula == "basic" && m.band && m.layout == "lattice" &&
+                m.path == "fixed-ratio" && !undefined(m);
        },
        [](const CaseView& v, const CaseTable&) { return last_order_within(v, -2.2, -1.8); }});
 
@@ -531,8 +547,8 @@ std::vector<CheckRule> make_rules() {
         "Quinlan, Basa & Lastiwka 2006 (method.md §6); Fourier analysis of W * f"},
        [](const ResultRow& m) {
          return (m.op == "gradient" || (m.op == "laplacian" && m.formula == "brookshaw")) &&
-                is_trig(m) && m.band &&
-                m.layout == "lattice" && m.path == "fixed-h";
+                is_trig(m) && m.band && m.layout == "lattice" && m.path == "fixed-h" &&
+                smooth_kernel(m);
        },
        [](const CaseView& v, const CaseTable&) { return fixed_h_plateau(v); }});
 
@@ -543,7 +559,8 @@ std::vector<CheckRule> make_rules() {
         "level exceeds the error at the coarsest",
         "Fatehi & Manzari 2011; Quinlan, Basa & Lastiwka 2006 (method.md §6)"},
        [](const ResultRow& m) {
-         return m.op == "laplacian" && jittered(m) && m.path == "fixed-ratio" && !is_constant(m);
+         return m.op == "laplacian" && jittered(m) && m.path == "fixed-ratio" && !is_constant(m) &&
+                !undefined(m);
        },
        [](const CaseView& v, const CaseTable&) { return grows(v); }});
 

@@ -43,6 +43,10 @@ double simpson(const std::function<double(double)>& g, double a, double b) {
   return s * dr / 3.0;
 }
 
+// The kernels are cut at r = h, where W(h) = 0 except for the truncated
+// Gaussian (W(h) = sigma e^-9): integrate up to the left limit at h.
+double just_below(double h) { return std::nextafter(h, 0.0); }
+
 }  // namespace
 
 template <int D>
@@ -78,12 +82,12 @@ double kernel_fourier(KernelType kernel, double h, double k) {
   const Kernel<D> W(kernel, h);
   constexpr double pi = std::numbers::pi;
   if constexpr (D == 2)
-    return 2.0 * pi * simpson([&](double r) { return W.W(r) * std::cyl_bessel_j(0.0, k * r) * r; }, 0.0, h);
+    return 2.0 * pi * simpson([&](double r) { return W.W(r) * std::cyl_bessel_j(0.0, k * r) * r; }, 0.0, just_below(h));
   else
     return 4.0 * pi * simpson([&](double r) {
              const double x = k * r;
              return W.W(r) * (x == 0.0 ? 1.0 : std::sin(x) / x) * r * r;
-           }, 0.0, h);
+           }, 0.0, just_below(h));
 }
 
 template <int D>
@@ -98,7 +102,7 @@ double brookshaw_fourier(KernelType kernel, double h, double k) {
                                      : 4.0 * pi * (1.0 - (x == 0.0 ? 1.0 : std::sin(x) / x));
            const double radial = D == 2 ? r : r * r;
            return ang * r * W.dW(r) / (r * r + eta2) * radial;
-         }, 0.0, h);
+         }, 0.0, just_below(h));
 }
 
 template double lattice_gradient_m<2>(KernelType, double);

@@ -1,5 +1,6 @@
 #include "harness/study.hpp"
 
+#include <cctype>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -160,7 +161,9 @@ Study parse_study(const json& doc, const std::string& origin) {
       const json fj = o.value("formulas", json("all"));
       if (fj.is_string() && fj.get<std::string>() == "all") {
         if (kind->all_formulas) formulas = kind->all_formulas(op);
-        if (formulas.empty()) w.fail("case kind '" + kind_name + "' has no formulas for '" + op + "'");
+        if (formulas.empty())
+          w.fail("unknown operator '" + op + "' for case kind '" + kind_name +
+                 "' (it has no formulas for it)");
       } else {
         for (const auto& f : as_list(fj)) {
           if (!f.is_string()) w.fail("formulas must be names or \"all\"");
@@ -181,6 +184,10 @@ Study parse_study(const json& doc, const std::string& origin) {
           d.name = get<std::string>(f, "name", "", w, "a field");
           d.expr = get<std::string>(f, "expr", "", w, "a field");
           if (d.name.empty() || d.expr.empty()) w.fail("a field needs a 'name' and an 'expr'");
+          // Names become part of case names, CSV cells and baseline keys.
+          for (char ch : d.name)
+            if (!(std::isalnum(static_cast<unsigned char>(ch)) || std::string_view("-_.+=").find(ch) != std::string_view::npos))
+              w.fail("field name '" + d.name + "' may only contain letters, digits and - _ . + =");
           d.vector = d.expr.find(';') != std::string::npos;
           fields.push_back(d);
         }

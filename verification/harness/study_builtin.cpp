@@ -118,7 +118,7 @@ json default_study(bool every_kernel) {
        {"band", {true, false}},
        {"paths",
         {fixed_ratio(2, {6, 8, 10, 12, 16, 20}), fixed_h(0.3, {7, 8, 10, 12, 14}),
-         h_sqrt_dx(0.5, {16, 25, 36})}},
+         h_sqrt_dx(0.5, {9, 12, 16, 20, 25})}},
        {"operators",
         json::array({op("gradient", {"constant-10", "linear", "quadratic-abc", "trig"}),
                      op("laplacian", {"constant-10", "linear", "quadratic", "trig"}),

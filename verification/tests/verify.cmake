@@ -1,0 +1,67 @@
+# verify.cmake — the verification studies in ctest (issue 3).
+#
+#  verify_quick_check       sphv verify --study quick --check: every theory check of
+#                           the quick study and its stored baseline (labels verification;quick)
+#  verify_default_check     the default study, the same (label slow: minutes)
+#  verify_detects_mutation  proves the checks can fail: with the hidden developer option
+#                           --mutate drop-grad-rho (the difference Laplacian without its
+#                           grad rho term, harness/mutants.hpp) the quick study must exit 4
+#                           and name the failing case; the stored baselines stay unchanged
+#  verify_user_study        an example study file from verification/studies runs and checks
+#  verify_bad_study         a malformed study file is refused with a message naming it
+#
+# OMP_WAIT_POLICY=passive: the studies alternate parallel operator loops with
+# serial bookkeeping; spinning OpenMP workers would steal the shared cores.
+set(_sphv_verify_env "OMP_WAIT_POLICY=passive")
+set(_sphv_verify_dir "${CMAKE_CURRENT_BINARY_DIR}/verify")
+set(_sphv_baselines "${PROJECT_SOURCE_DIR}/verification/baselines")
+
+add_test(NAME verify_quick_check
+  COMMAND sphv_cli verify --study quick --check --no-tables --out "${_sphv_verify_dir}/quick"
+          --baselines "${_sphv_baselines}")
+set_tests_properties(verify_quick_check PROPERTIES
+  LABELS "verification;quick" TIMEOUT 600 ENVIRONMENT "${_sphv_verify_env}"
+  PASS_REGULAR_EXPRESSION "verify --check: all [0-9]+ theory checks passed")
+
+add_test(NAME verify_default_check
+  COMMAND sphv_cli verify --check --no-tables --out "${_sphv_verify_dir}/default"
+          --baselines "${_sphv_baselines}")
+set_tests_properties(verify_default_check PROPERTIES
+  LABELS "verification;slow" TIMEOUT 1800 ENVIRONMENT "${_sphv_verify_env}"
+  PASS_REGULAR_EXPRESSION "verify --check: all [0-9]+ theory checks passed")
+
+add_test(NAME verify_detects_mutation
+  COMMAND ${CMAKE_COMMAND}
+    "-DCMD=OMP_WAIT_POLICY=passive $<TARGET_FILE:sphv_cli> verify --study ${PROJECT_SOURCE_DIR}/verification/studies/mutation-sensitivity.json --mutate drop-grad-rho --check --quiet --out out --baselines ${_sphv_baselines}"
+    "-DWORKDIR=${_sphv_verify_dir}/mutation"
+    -DEXIT=4
+    "-DSTDERR_REGEX=verify --check: [1-9][0-9]* theory check\\(s\\) failed"
+    "-DSTDOUT_REGEX=FAIL difference-laplacian-is-the-thesis-derivation laplacian-derivation/difference/poly6/quadratic/jittered-0.3/band/fixed-ratio-2/2d level 0"
+    "-DUNCHANGED=${_sphv_baselines}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake")
+set_tests_properties(verify_detects_mutation PROPERTIES LABELS "verification;quick" TIMEOUT 600)
+
+# The same study without the mutation passes: the failure above is the mutation's.
+add_test(NAME verify_mutation_study_passes_unmutated
+  COMMAND sphv_cli verify --study "${PROJECT_SOURCE_DIR}/verification/studies/mutation-sensitivity.json"
+          --check --no-tables --out "${_sphv_verify_dir}/mutation-control" --baselines "${_sphv_baselines}")
+set_tests_properties(verify_mutation_study_passes_unmutated PROPERTIES
+  LABELS "verification;quick" TIMEOUT 600 ENVIRONMENT "${_sphv_verify_env}"
+  PASS_REGULAR_EXPRESSION "verify --check: all [0-9]+ theory checks passed")
+
+add_test(NAME verify_user_study
+  COMMAND sphv_cli verify --study "${PROJECT_SOURCE_DIR}/verification/studies/example.json"
+          --check --no-tables --out "${_sphv_verify_dir}/example" --baselines "${_sphv_baselines}")
+set_tests_properties(verify_user_study PROPERTIES
+  LABELS "verification;quick" TIMEOUT 600 ENVIRONMENT "${_sphv_verify_env}"
+  PASS_REGULAR_EXPRESSION "verify --check: all [0-9]+ theory checks passed")
+
+add_test(NAME verify_bad_study
+  COMMAND ${CMAKE_COMMAND}
+    "-DCMD=printf '{\"name\": \"x\", \"sweeps\": [{\"kernels\": [\"poly7\"], \"layouts\": [], \"paths\": [], \"operators\": []}]}' > bad.json && $<TARGET_FILE:sphv_cli> verify --study bad.json --out out"
+    "-DWORKDIR=${_sphv_verify_dir}/bad"
+    -DEXIT=1
+    "-DSTDERR_REGEX=bad.json: sweep 0: unknown kernel 'poly7'"
+    "-DABSENT=out/results.csv"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake")
+set_tests_properties(verify_bad_study PROPERTIES LABELS "verification;quick" TIMEOUT 60)
