@@ -8,6 +8,9 @@
 #                                                dashboard importers
 #   reports/benchmarks/summary.json              targets, ratios, exponents
 #                                                (benchmarks/summarize.py)
+#   reports/benchmarks/history/<stamp>/          earlier runs, moved there
+#                                                before a new run (the
+#                                                dashboard's history)
 #
 # Protocol: REPETITIONS=3 repetitions of at least MIN_TIME=0.5 s each (the
 # JSON holds every repetition and its mean/median/stddev/cv), OpenMP threads =
@@ -61,6 +64,14 @@ context+=",protocol=repetitions-$reps-min-time-${min_time}s"
 echo "run.sh: commit $commit (local changes: $dirty), $threads threads, load $load"
 
 mkdir -p "$out/complexity"
+# Keep the history the dashboard plots (one point per run): the previous
+# run's files move to history/<its time stamp>/ before this run replaces them.
+if compgen -G "$out/bench_*.json" >/dev/null; then
+  prev="$out/history/$(date -u -r "$out/bench_neighbors.json" +%Y%m%dT%H%M%SZ 2>/dev/null || date -u +%Y%m%dT%H%M%SZ)"
+  mkdir -p "$prev"
+  mv "$out"/bench_*.json "$prev"/
+  echo "run.sh: previous run kept in ${prev#$root/}"
+fi
 export OMP_NUM_THREADS="$threads"
 run() {  # binary, output file, extra args...
   local bin="$1" dest="$2"
