@@ -186,7 +186,7 @@ Profile read_profile(const std::filesystem::path& path) {
 std::filesystem::path ghia_file(const std::string& which) {
   const char* env = std::getenv("SPHV_GHIA_DIR");
   const std::filesystem::path dir = env ? std::filesystem::path(env)
-                                        : std::filesystem::path(SPHV_SOURCE_DIR) / ".." / "shared" / "data";
+                                        : std::filesystem::path(SPHV_SOURCE_DIR) / "verification" / "data";
   const std::string name = which == "u" ? "ghia1982_re100_u_vertical_centreline.csv"
                                         : "ghia1982_re100_v_horizontal_centreline.csv";
   const auto path = dir / name;

@@ -86,8 +86,8 @@ struct Profile {
 };
 /// Reads a two-column CSV with a header (e.g. "y,u"), '#' comments allowed.
 Profile read_profile(const std::filesystem::path& path);
-/// Ghia et al.'s two Re = 100 tables (in the source tree's shared data, or
-/// SPHV_GHIA_DIR); throws std::runtime_error naming the missing file.
+/// Ghia et al.'s two Re = 100 tables (verification/data/ in the source tree,
+/// or SPHV_GHIA_DIR); throws std::runtime_error naming the missing file.
 std::filesystem::path ghia_file(const std::string& which);  // "u" or "v"
 
 struct Deviation {
