@@ -226,7 +226,11 @@ Eigen::VectorXd Solver::solve(const Eigen::VectorXd& b) {
   report_.measure_history.clear();
   report_.iterations = 0;
   report_.converged = false;
-  if (!setup_ok_) return q;  // compute() failed or refused: its status and message stand
+  if (!setup_ok_) {  // compute() failed or refused: its status and message stand
+    report_.residual = report_.normal_residual = report_.measured =
+        std::numeric_limits<double>::quiet_NaN();  // nothing was solved
+    return q;
+  }
   b0_ = b;
   b0_norm_ = b.norm();
   Atb0_ = A_->transpose() * b;
