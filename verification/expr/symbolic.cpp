@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "expr/ast.hpp"
 
@@ -169,11 +171,32 @@ NodePtr from_numeric(const GiNaC::numeric& v) {
 
 NodePtr from_ginac(const GiNaC::ex& e);
 
+// GiNaC orders the operands of sums and products by hash values and, for
+// ties, by comparisons that depend on where objects sit in memory, so the
+// same derivative can come back with its terms in a different order from one
+// run to the next (address-space randomisation), and the evaluator then sums
+// them in a different order: last-bit differences in grad_exact / lap_exact
+// between runs (found by tests/determinism.cmake). Operands are therefore put
+// in a canonical order, by their printed text, before they are folded.
+NodePtr fold_canonical(std::vector<NodePtr> terms, Op op) {
+  std::vector<std::pair<std::string, NodePtr>> keyed;
+  keyed.reserve(terms.size());
+  for (auto& t : terms) keyed.emplace_back(print(t), std::move(t));
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  NodePtr acc;
+  for (auto& [key, t] : keyed) {
+    if (!acc) acc = t;
+    else if (op == Op::Add && t->op == Op::Negate) acc = binary(Op::Subtract, acc, t->args[0]);
+    else acc = binary(op, acc, t);
+  }
+  return acc;
+}
+
 // A product's factors, split into numerator and denominator (negative powers).
 NodePtr from_mul(const GiNaC::ex& e) {
-  NodePtr num, den;
+  std::vector<NodePtr> num, den;
   bool negative = false;
-  auto times = [](NodePtr acc, NodePtr f) { return acc ? binary(Op::Multiply, acc, f) : f; };
   for (const auto& f : e) {
     if (GiNaC::is_a<GiNaC::numeric>(f)) {
       GiNaC::numeric c = GiNaC::ex_to<GiNaC::numeric>(f);
@@ -183,22 +206,22 @@ NodePtr from_mul(const GiNaC::ex& e) {
       }
       if (c.is_equal(GiNaC::numeric(1))) continue;
       if (c.is_rational() && !c.is_integer()) {
-        if (!c.numer().is_equal(GiNaC::numeric(1))) num = times(num, from_numeric(c.numer()));
-        den = times(den, from_numeric(c.denom()));
+        if (!c.numer().is_equal(GiNaC::numeric(1))) num.push_back(from_numeric(c.numer()));
+        den.push_back(from_numeric(c.denom()));
       } else {
-        num = times(num, from_numeric(c));
+        num.push_back(from_numeric(c));
       }
       continue;
     }
     if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
         GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
-      den = times(den, from_ginac(GiNaC::pow(f.op(0), -f.op(1))));
+      den.push_back(from_ginac(GiNaC::pow(f.op(0), -f.op(1))));
       continue;
     }
-    num = times(num, from_ginac(f));
+    num.push_back(from_ginac(f));
   }
-  if (!num) num = number(1.0, "1");
-  NodePtr r = den ? binary(Op::Divide, num, den) : num;
+  NodePtr n = num.empty() ? number(1.0, "1") : fold_canonical(std::move(num), Op::Multiply);
+  NodePtr r = den.empty() ? n : binary(Op::Divide, n, fold_canonical(std::move(den), Op::Multiply));
   return negative ? unary(Op::Negate, r) : r;
 }
 
@@ -211,14 +234,9 @@ NodePtr from_ginac(const GiNaC::ex& e) {
   }
   if (e.is_equal(GiNaC::Pi)) return constant(Op::Pi);
   if (GiNaC::is_a<GiNaC::add>(e)) {
-    NodePtr acc;
-    for (const auto& t : e) {
-      NodePtr term = from_ginac(t);
-      if (!acc) acc = term;
-      else if (term->op == Op::Negate) acc = binary(Op::Subtract, acc, term->args[0]);
-      else acc = binary(Op::Add, acc, term);
-    }
-    return acc;
+    std::vector<NodePtr> terms;
+    for (const auto& t : e) terms.push_back(from_ginac(t));
+    return fold_canonical(std::move(terms), Op::Add);
   }
   if (GiNaC::is_a<GiNaC::mul>(e)) return from_mul(e);
   if (GiNaC::is_a<GiNaC::power>(e)) {
