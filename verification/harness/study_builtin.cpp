@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "harness/study.hpp"
+#include "harness/projection_cases.hpp"
 
 namespace sphv::harness {
 namespace {
@@ -63,6 +64,41 @@ json consistency_sweep(const std::vector<int>& cells) {
           {"operators", json::array({op("laplacian-derivation", {"quadratic", "trig"})})}};
 }
 
+// Short time-stepper runs (issue 7, flow_cases.cpp): the thesis's method
+// beside better variants on flows with known answers. The same sweeps as
+// verification/tests/flow_study_quick.json; the long runs are in
+// flow_study_full.json (ctest label slow).
+json flow_sweeps() {
+  auto flow = [](json kernel, json path, json formulas, const char* field, const char* source,
+                 double t_end) {
+    return json{{"kind", "flow"},
+                {"dim", 2},
+                {"kernels", {kernel}},
+                {"layouts", {lattice()}},
+                {"paths", {path}},
+                {"operators",
+                 json::array({{{"operator", "flow"},
+                               {"formulas", formulas},
+                               {"fields", json::array({{{"name", field}, {"expr", source}}})}}})},
+                {"params", {{"t_end", t_end}}}};
+  };
+  const json both = {"eulerian-difference", "eulerian-brookshaw"};
+  return json::array(
+      {flow("wendland-c2", fixed_ratio(3, {16, 24}), both, "taylor-green",
+            "E(t) = E0 exp(-16 pi^2 nu t)", 0.3),
+       flow("wendland-c2", fixed_ratio(3, {10, 14}), both, "poiseuille",
+            "series of Morris, Fox & Zhu 1997", 1.0),
+       flow("wendland-c2", fixed_ratio(3, {20, 24}), {"eulerian-brookshaw"}, "cavity",
+            "Ghia, Ghia & Shin 1982, Re 100", 1.0),
+       flow("poly6", fixed_h(0.2, {19, 25}), {"thesis", "eulerian-brookshaw"}, "thesis-block",
+            "method.md section 4 block; div v = 0", 0.2)});
+}
+
+json concat(json a, const json& b) {
+  for (const auto& x : b) a.push_back(x);
+  return a;
+}
+
 json quick() {
   const std::vector<int> cells = {10, 14, 20, 28, 40};
   json sweep = {
@@ -80,7 +116,7 @@ json quick() {
                     op("divergence", {"vec-constant", "div-trig"})})}};
   return {{"name", "quick"},
           {"description", "the theory checks on a small 2D sweep (poly6; lattice and 0.3-jittered)"},
-          {"sweeps", {sweep, consistency_sweep(cells)}}};
+          {"sweeps", concat({sweep, consistency_sweep(cells)}, projection_study_sweeps(true))}};
 }
 
 json default_study(bool every_kernel) {
@@ -123,6 +159,9 @@ json default_study(bool every_kernel) {
         json::array({op("gradient", {"constant-10", "linear", "quadratic-abc", "trig"}),
                      op("laplacian", {"constant-10", "linear", "quadratic", "trig"}),
                      op("divergence", {"vec-constant", "div-trig"})})}});
+  // 4. The projection (method.md §4, projection_cases.cpp) and the flows (method.md §5).
+  for (auto& sw : projection_study_sweeps(false)) sweeps.push_back(sw);
+  for (auto& sw : flow_sweeps()) sweeps.push_back(sw);
   return {{"name", every_kernel ? "full" : "default"},
           {"description", every_kernel
                               ? "the default study's 2D sweep for every kernel, plus the 3D subset"
