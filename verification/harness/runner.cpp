@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "harness/convergence.hpp"
 
@@ -14,10 +15,14 @@ namespace sphv::harness {
 
 namespace {
 
-// Cases that share every level's particles: same dim, kernel, layout, band, path.
+// Cases that share every level's particles: same dim, kernel, layout, band,
+// path and levels. The levels (cells) are part of the key: two sweeps may
+// use one path label with different level lists (the projection and flow
+// sweeps do), and each case must run on its own levels.
 std::string geometry_key(const CaseSpec& c) {
-  return fmt::format("{}|{}|{}|{}|{}|{}|{}", c.dim, kernel_name(c.kernel), c.layout.name,
-                     c.layout.jitter, c.layout.seed, c.layout.band, c.path.label());
+  return fmt::format("{}|{}|{}|{}|{}|{}|{}|{}", c.dim, kernel_name(c.kernel), c.layout.name,
+                     c.layout.jitter, c.layout.seed, c.layout.band, c.path.label(),
+                     fmt::join(c.path.cells, ","));
 }
 
 // Rough cost of one level (particle pairs), for the progress bar only.
