@@ -11,4 +11,6 @@ add_test(NAME package.consumer
     -DCXX=${CMAKE_CXX_COMPILER}
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
     -P ${CMAKE_CURRENT_LIST_DIR}/consumer_check.cmake)
-set_tests_properties(package.consumer PROPERTIES LABELS unit TIMEOUT 600)
+# no-asan: under the asan preset libsphv.a is instrumented, and a consumer
+# built without -fsanitize cannot link it; the Release suite covers the package.
+set_tests_properties(package.consumer PROPERTIES LABELS "unit;no-asan" TIMEOUT 600)

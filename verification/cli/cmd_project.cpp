@@ -12,6 +12,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "cli/cli_common.hpp"
@@ -127,8 +128,15 @@ void run_dim(ReadySet<D>& set, const CLI::App& app, const ProjectOptions& o) {
 
   // Both files or neither: render the report before committing the table.
   const std::string report_text = j.dump(2) + "\n";
+  // Open the report's temporary file first: an unwritable --report fails
+  // before R.csv exists.
+  std::optional<AtomicFile> report_file;
+  if (!o.report.empty()) {
+    report_file.emplace(o.report);
+    report_file->stream() << report_text;
+  }
   t.write(o.out, comments);
-  if (!o.report.empty()) write_file_atomically(o.report, report_text);
+  if (report_file) report_file->commit();
 }
 
 void run(const CLI::App& app, const ProjectOptions& o) {

@@ -180,6 +180,10 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/../cli/cmd_project.cpp")
   sphv_bad_input(project_not_converged ARGS "${PROJECT_GOOD} --max-iterations 1" EXIT 3
     ABSENT "@W@/S.json"
     REGEX "solver cgnr did not converge \\(not-converged\\): CGNR reached the iteration limit 1 with normal residual [0-9.e+-]+.*no output written")
+  # Both files or neither: an unwritable --report must leave no R.csv either.
+  sphv_bad_input(project_unwritable_report
+    ARGS "project --particles '@D@/good_2d_velocity.csv' --kernel poly6 --h 0.3 --solver spqr --out '@W@/R.csv' --report '@D@/good_2d.csv/S.json'"
+    EXIT 1 OUT "R.csv" REGEX "cannot write .*good_2d.csv/S.json")
   # Gauss-Seidel on the thesis's rows (not an M-matrix, method.md §6): a
   # boundary row of band_2d.csv (10x10 fluid, band of width h) has a zero
   # diagonal, so the sweep cannot even start.
