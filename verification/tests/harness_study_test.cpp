@@ -101,7 +101,10 @@ TEST(Study, BuiltInStudiesParseAndCoverTheIssue) {
     paths.insert(c.path.label());
     ops.insert(c.op);
     dims.insert(c.dim);
-    min_levels = std::min(min_levels, c.path.cells.size());
+    // Issue 3's "at least five levels" is about the operator refinement
+    // paths; the projection's thesis case and the flow runs (issues 4, 7)
+    // are fixed cases with a few refinements each.
+    if (c.kind == "operator") min_levels = std::min(min_levels, c.path.cells.size());
   }
   for (const char* f : {"constant-1", "constant-10", "constant-100", "linear", "quadratic",
                         "quadratic-abc", "trig", "exp-cos", "div-free", "div-trig"})
