@@ -102,6 +102,16 @@ class ResultTable {
       add(name + "_" + axes[k], std::move(c));
     }
   }
+  /// Appends the position columns x, y[, z] (every result file starts with them).
+  template <int D>
+  void add_positions(const std::vector<Vec<D>>& x) {
+    static const char* axes[3] = {"x", "y", "z"};
+    for (int k = 0; k < D; ++k) {
+      std::vector<double> c(x.size());
+      for (std::size_t i = 0; i < x.size(); ++i) c[i] = x[i][k];
+      add(axes[k], std::move(c));
+    }
+  }
   std::size_t rows() const { return rows_; }
   const std::vector<std::string>& names() const { return names_; }
   /// How many values of column `c` are NaN.

@@ -31,12 +31,7 @@ ResultTable evaluate(ReadySet<D>& set, const EvalOptions& o) {
   const auto& ps = set.ps;
   const Discretization<D> d = set.discretization();
   ResultTable t(ps.size());
-  static const char* axes[3] = {"x", "y", "z"};
-  for (int k = 0; k < D; ++k) {
-    std::vector<double> c(ps.size());
-    for (std::size_t i = 0; i < ps.size(); ++i) c[i] = ps.x[i][k];
-    t.add(axes[k], std::move(c));
-  }
+  t.add_positions<D>(ps.x);
   t.add("rho", ps.rho);
 
   if (!o.field.empty()) {

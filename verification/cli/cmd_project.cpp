@@ -79,12 +79,7 @@ void run_dim(ReadySet<D>& set, const CLI::App& app, const ProjectOptions& o) {
   }
 
   ResultTable t(ps.size());
-  static const char* axes[3] = {"x", "y", "z"};
-  for (int k = 0; k < D; ++k) {
-    std::vector<double> c(ps.size());
-    for (std::size_t i = 0; i < ps.size(); ++i) c[i] = ps.x[i][k];
-    t.add(axes[k], std::move(c));
-  }
+  t.add_positions<D>(ps.x);
   t.add("q", r.q);
   t.add_vector<D>("gradq", r.grad_q);
   t.add_vector<D>("v", r.v);
