@@ -13,6 +13,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FUZZ_SECONDS="${FUZZ_SECONDS:-60}"
+# A fixed seed makes CI's fuzz runs repeatable (the same inputs in the same
+# order, up to the time limit); FUZZ_SEED=0 lets libFuzzer pick one.
+FUZZ_SEED="${FUZZ_SEED:-1}"
 export LSAN_OPTIONS="suppressions=$PWD/verification/fuzz/lsan.supp"
 
 stage_start=$SECONDS
@@ -38,7 +41,7 @@ for target in particle_csv field_expression; do
   max_len=4096
   [ "$target" = field_expression ] && max_len=257
   "build/fuzz/verification/fuzz/fuzz_$target" "$scratch/$target" "verification/fuzz/corpus/$target" \
-    -max_total_time="$FUZZ_SECONDS" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 \
+    -max_total_time="$FUZZ_SECONDS" -seed="$FUZZ_SEED" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$artifacts/$target-" 2>&1 | tail -n 25
   status=${PIPESTATUS[0]}
   if [ "$status" -ne 0 ]; then

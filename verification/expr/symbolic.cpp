@@ -44,12 +44,23 @@ std::string text_of(const GiNaC::ex& e) {
 // and refused if it overflows.
 constexpr double kMaxExactPowerBits = 65536.0;
 
+// Largest |integer exponent| of a power whose base is not a number. Found by
+// fuzzing: (polynomial)^-919999999999999992 hung GiNaC while it built the
+// derivatives. A manufactured solution never needs more than this; a larger
+// exponent of a non-constant base over/underflows double almost everywhere.
+constexpr double kMaxSymbolicExponent = 1024.0;
+
 GiNaC::ex checked_pow(const GiNaC::ex& base, const GiNaC::ex& exponent) {
   // Refused here, not by GiNaC: its pow() leaks the half-built power object
   // when it throws for these (found by the fuzzer under LeakSanitizer).
   if (base.is_zero() && GiNaC::is_a<GiNaC::numeric>(exponent) &&
       !GiNaC::ex_to<GiNaC::numeric>(exponent).is_positive())
     throw std::domain_error("0^" + text_of(exponent) + " is undefined");
+  if (!GiNaC::is_a<GiNaC::numeric>(base) && GiNaC::is_a<GiNaC::numeric>(exponent) &&
+      std::abs(GiNaC::ex_to<GiNaC::numeric>(exponent).to_double()) > kMaxSymbolicExponent)
+    throw std::range_error("exponent " + text_of(exponent) + " of a non-constant base exceeds " +
+                           std::to_string(static_cast<int>(kMaxSymbolicExponent)) +
+                           " in magnitude");
   if (GiNaC::is_a<GiNaC::numeric>(base) && GiNaC::is_a<GiNaC::numeric>(exponent)) {
     const GiNaC::numeric b = GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(base));
     const GiNaC::numeric x = GiNaC::ex_to<GiNaC::numeric>(exponent);
