@@ -84,12 +84,7 @@ class PetscAmg final : public PetscSolver {
     c[pin_] = 0.0;
     OwnedVec rhs = to_petsc(c, range_);
     q.array() -= q[pin_];  // a guess consistent with the pinned row (the constant is free)
-    return solve_with_restarts(q, rep, [&](double target, Eigen::VectorXd& x) {
-      OwnedVec xv = to_petsc(x, range_);
-      const KspOutcome k = run_ksp(ksp_, rhs, xv, target);
-      x = gather(xv);
-      return k;
-    });
+    return solve_with_restarts(ksp_, rhs, q, rep);
   }
 
  private:

@@ -38,12 +38,7 @@ class PetscLsqr final : public PetscSolver {
 
   Outcome do_solve(const Eigen::VectorXd& b, Eigen::VectorXd& q, SolverReport& rep) override {
     OwnedVec rhs = to_petsc(b, range_);
-    return solve_with_restarts(q, rep, [&](double target, Eigen::VectorXd& x) {
-      OwnedVec xv = to_petsc(x, range_);
-      const KspOutcome k = run_ksp(ksp_, rhs, xv, target);
-      x = gather(xv);
-      return k;
-    });
+    return solve_with_restarts(ksp_, rhs, q, rep);
   }
 
  private:

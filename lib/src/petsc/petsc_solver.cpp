@@ -144,6 +144,15 @@ PetscSolver::KspOutcome PetscSolver::run_ksp(KSP ksp, Vec rhs, Vec x, double tar
   return o;
 }
 
+Solver::Outcome PetscSolver::solve_with_restarts(KSP ksp, Vec rhs, Eigen::VectorXd& q, SolverReport& rep) {
+  return solve_with_restarts(q, rep, [&](double target, Eigen::VectorXd& x) {
+    OwnedVec xv = to_petsc(x, range_);
+    const KspOutcome k = run_ksp(ksp, rhs, xv, target);
+    x = gather(xv);
+    return k;
+  });
+}
+
 Solver::Outcome PetscSolver::solve_with_restarts(
     Eigen::VectorXd& q, SolverReport& rep,
     const std::function<KspOutcome(double, Eigen::VectorXd&)>& solve_once) {

@@ -71,6 +71,8 @@ class PetscSolver : public Solver {
   /// q)` runs the KSP from q and returns its outcome with q updated.
   Outcome solve_with_restarts(Eigen::VectorXd& q, SolverReport& rep,
                               const std::function<KspOutcome(double, Eigen::VectorXd&)>& solve_once);
+  /// The same loop around run_ksp(ksp, rhs, ...) from q, on the rows of range_.
+  Outcome solve_with_restarts(KSP ksp, Vec rhs, Eigen::VectorXd& q, SolverReport& rep);
 
   /// The note for unused options, "" when all were read.
   std::string unused_options_note() const;
