@@ -2,6 +2,10 @@
 // the registry (formulas.hpp) and runs the one loop of formulas/evaluate.hpp.
 #include "sphv/operators.hpp"
 
+#include <any>
+#include <typeindex>
+#include <typeinfo>
+
 #include "sphv/formulas/evaluate.hpp"
 
 namespace sphv {
@@ -24,6 +28,25 @@ struct DensityGradient {
 };
 
 }  // namespace
+
+struct SetupCacheAccess {
+  /// Formula F applied to `field` from the cache's set-ups, computing them
+  /// on F's first use; formulas without a separate set-up run as they are.
+  template <class F, int D, class Value>
+  static auto evaluate(SetupCache<D>& cache, std::span<const Value> field, const RowSelection& rows) {
+    const Discretization<D>& d = *cache.d_;
+    if constexpr (!formula::kKeepsSetup<F, D, Value>) {
+      return formula::evaluate<F>(d, field, rows);
+    } else {
+      if constexpr (requires { F::undefined_for(KernelType{}); })
+        if (F::undefined_for(d.W.type())) return formula::evaluate<F>(d, field, rows);  // NaN, no set-up
+      using Setups = std::vector<typename F::Setup>;
+      std::any& slot = cache.by_formula_[std::type_index(typeid(F))];
+      if (!slot.has_value()) slot = formula::row_setups<F>(formula::view_of(d), d.W);
+      return formula::evaluate<F>(formula::view_of(d), d.W, field, rows, std::any_cast<Setups>(&slot));
+    }
+  }
+};
 
 template <int D>
 std::vector<double> summed_density(const ParticleSet<D>& ps, const NeighborList& nl,
@@ -77,6 +100,27 @@ std::vector<double> divergence(DivergenceFormula formula, const Discretization<D
   return DivergenceFormulas::visit<D>(formula, [&]<class F>() { return formula::evaluate<F>(d, w, rows); });
 }
 
+template <int D>
+std::vector<Vec<D>> gradient(GradientFormula formula, SetupCache<D>& cache, std::span<const double> f,
+                             const RowSelection& rows) {
+  return GradientFormulas::visit<D>(
+      formula, [&]<class F>() { return SetupCacheAccess::evaluate<F>(cache, f, rows); });
+}
+
+template <int D>
+std::vector<double> laplacian(LaplacianFormula formula, SetupCache<D>& cache, std::span<const double> f,
+                              const RowSelection& rows) {
+  return LaplacianFormulas::visit<D>(
+      formula, [&]<class F>() { return SetupCacheAccess::evaluate<F>(cache, f, rows); });
+}
+
+template <int D>
+std::vector<double> divergence(DivergenceFormula formula, SetupCache<D>& cache,
+                               std::span<const Vec<D>> w, const RowSelection& rows) {
+  return DivergenceFormulas::visit<D>(
+      formula, [&]<class F>() { return SetupCacheAccess::evaluate<F>(cache, w, rows); });
+}
+
 #define SPHV_INSTANTIATE(D)                                                                       \
   template std::vector<double> summed_density<D>(const ParticleSet<D>&, const NeighborList&,      \
                                                  const Kernel<D>&);                               \
@@ -89,6 +133,12 @@ std::vector<double> divergence(DivergenceFormula formula, const Discretization<D
   template std::vector<Vec<D>> vector_laplacian<D>(LaplacianFormula, const Discretization<D>&,    \
                                                    std::span<const Vec<D>>);                      \
   template std::vector<double> divergence<D>(DivergenceFormula, const Discretization<D>&,         \
+                                             std::span<const Vec<D>>, const RowSelection&);     \
+  template std::vector<Vec<D>> gradient<D>(GradientFormula, SetupCache<D>&, std::span<const double>, \
+                                           const RowSelection&);                                  \
+  template std::vector<double> laplacian<D>(LaplacianFormula, SetupCache<D>&,                     \
+                                            std::span<const double>, const RowSelection&);        \
+  template std::vector<double> divergence<D>(DivergenceFormula, SetupCache<D>&,                   \
                                              std::span<const Vec<D>>, const RowSelection&);
 SPHV_INSTANTIATE(2)
 SPHV_INSTANTIATE(3)

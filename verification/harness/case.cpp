@@ -91,7 +91,8 @@ LevelGeometry<D>::LevelGeometry(const LayoutSpec& layout, const Level& lev, Kern
       ps(system.particles()),
       nl(system.neighbors()),
       disc(system.discretization()),
-      interior(mark_interior<D>(ps, box, kernel.h())) {}
+      interior(mark_interior<D>(ps, box, kernel.h())),
+      setups(disc) {}
 
 template <int D>
 std::vector<ResultRow> error_rows(const CaseSpec& c, const LevelGeometry<D>& g,

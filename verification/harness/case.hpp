@@ -35,6 +35,7 @@
 #include "sphv/kernel.hpp"
 #include "sphv/layout.hpp"
 #include "sphv/neighbors.hpp"
+#include "sphv/operators.hpp"
 #include "sphv/particle_system.hpp"
 #include "sphv/particles.hpp"
 
@@ -116,6 +117,10 @@ struct LevelGeometry {
   /// 1 for fluid particles whose full support lies inside the fluid box
   /// (region "interior", in_interior with radius h).
   std::vector<std::uint8_t> interior;
+  /// The formulas' per-particle set-ups at this level (operators.hpp), kept
+  /// for the next field: the runner runs a level's cases one after another,
+  /// so no two threads share it. Bit-identical to evaluating without it.
+  mutable SetupCache<D> setups;
 
   std::size_t n_fluid() const { return ps.count(Kind::Fluid); }
 };
@@ -159,6 +164,10 @@ struct CaseKind {
   std::function<std::vector<ResultRow>(const CaseSpec& c, const LevelGeometry<3>& g)> run3;
   /// Every formula this kind offers for `op` (expands "formulas": "all").
   std::function<std::vector<std::string>(const std::string& op)> all_formulas;
+  /// A case's cost per particle pair relative to an operator case's, for
+  /// balancing ranks and shards (partition_cases) and the progress bar;
+  /// empty means 1. A rough figure is enough: results do not depend on it.
+  std::function<double(const CaseSpec& c)> cost_per_pair;
 };
 
 /// Registers a case kind at static-initialisation time (one per file).

@@ -74,7 +74,8 @@ const CaseRegistration kRegistration{CaseKind{
     [](const std::string& op) {
       return op == "laplacian-derivation" ? std::vector<std::string>{"difference"}
                                           : std::vector<std::string>{};
-    }}};
+    },
+    nullptr}};
 
 }  // namespace
 }  // namespace sphv::harness

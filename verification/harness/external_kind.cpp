@@ -102,7 +102,7 @@ std::vector<ResultRow> run(const CaseSpec& c, const LevelGeometry<D>& g) {
 const CaseRegistration kRegistration{CaseKind{
     kExternalKind,
     "another code's operator values (values.csv) on exported operator cases (sphv cases score)",
-    validate, run<2>, run<3>, nullptr}};
+    validate, run<2>, run<3>, nullptr, nullptr}};
 
 }  // namespace
 }  // namespace sphv::harness::external

@@ -142,6 +142,9 @@ const CaseRegistration reg{{
           for (const auto& x : kVariants) v.emplace_back(x.name);
           return v;
         },
+    // A run solves a projection at every step; per pair about a projection
+    // case's direct solve (runner.cpp's balancing needs no more than that).
+    .cost_per_pair = [](const CaseSpec&) { return 500.0; },
 }};
 
 }  // namespace

@@ -63,7 +63,7 @@ std::vector<ResultRow> run(const CaseSpec& c, const LevelGeometry<D>& g) {
     const auto& F = cached_field<expr::VectorField>(c.field_expr, D);
     std::vector<Vec<D>> w(ps.size());
     for (std::size_t i = 0; i < ps.size(); ++i) w[i] = F.template value<D>(ps.x[i]);
-    const auto div = divergence<D>(*parse_divergence_formula(c.formula), g.disc, w);
+    const auto div = divergence<D>(*parse_divergence_formula(c.formula), g.setups, w);
     for (std::size_t i = 0; i < ps.size(); ++i)
       if (ps.is_fluid(i)) err[i] = std::abs(div[i] - F.template divergence<D>(ps.x[i]));
     return error_rows<D>(c, g, err);
@@ -72,7 +72,7 @@ std::vector<ResultRow> run(const CaseSpec& c, const LevelGeometry<D>& g) {
   std::vector<double> f(ps.size());
   for (std::size_t i = 0; i < ps.size(); ++i) f[i] = F.template value<D>(ps.x[i]);
   if (c.op == "gradient") {
-    const auto grad = gradient<D>(*parse_gradient_formula(c.formula), g.disc, f);
+    const auto grad = gradient<D>(*parse_gradient_formula(c.formula), g.setups, f);
     for (std::size_t i = 0; i < ps.size(); ++i)
       if (ps.is_fluid(i)) err[i] = (grad[i] - F.template gradient<D>(ps.x[i])).norm();
   } else {
@@ -80,7 +80,7 @@ std::vector<ResultRow> run(const CaseSpec& c, const LevelGeometry<D>& g) {
     const bool mutant =
         formula == LaplacianFormula::Difference && mutation_of(c) == kMutationDropGradRho;
     const auto lap = mutant ? difference_laplacian_without_grad_rho<D>(g.disc, f)
-                            : laplacian<D>(formula, g.disc, f);
+                            : laplacian<D>(formula, g.setups, f);
     for (std::size_t i = 0; i < ps.size(); ++i)
       if (ps.is_fluid(i)) err[i] = std::abs(lap[i] - F.template laplacian<D>(ps.x[i]));
   }
@@ -101,7 +101,7 @@ std::vector<std::string> all_formulas(const std::string& op) {
 const CaseRegistration kRegistration{CaseKind{
     "operator",
     "SPH gradient, Laplacian and divergence formulas against manufactured solutions (docs/method.md §3)",
-    validate, run<2>, run<3>, all_formulas}};
+    validate, run<2>, run<3>, all_formulas, nullptr}};
 
 }  // namespace
 }  // namespace sphv::harness

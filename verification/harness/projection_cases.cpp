@@ -207,10 +207,15 @@ std::vector<std::string> all_formulas(const std::string& op) {
   return out;
 }
 
+/// Measured with `sphv verify --study full --profile` (seconds per particle
+/// pair of the levels, against the operator cases' 0.02 us): a direct solve
+/// (spqr, cholmod) costs ~500 operator cases, cgnr's ~10^4 iterations ~15 000.
+double cost_per_pair(const CaseSpec& c) { return solver_of(c) == "cgnr" ? 15000.0 : 500.0; }
+
 const CaseRegistration kRegistration{CaseKind{
     "projection",
     "the Helmholtz-Hodge projection (method.md §4): the thesis's case and an exact decomposition",
-    validate, run<2>, run<3>, all_formulas}};
+    validate, run<2>, run<3>, all_formulas, cost_per_pair}};
 
 using nlohmann::json;
 

@@ -27,11 +27,14 @@ std::string geometry_key(const CaseSpec& c) {
                      fmt::join(c.path.cells, ","));
 }
 
-// Rough cost of one level (particle pairs): the progress bar and partition_cases.
+// Rough cost of one level (particle pairs, weighted by the kind's cost per
+// pair): the progress bar and partition_cases.
 double level_cost(const CaseSpec& c, const Level& l, std::size_t n_cases) {
   const double ratio = l.h / l.dx;
+  const CaseKind& kind = find_case_kind(c.kind);
+  const double per_pair = kind.cost_per_pair ? kind.cost_per_pair(c) : 1.0;
   return std::pow(static_cast<double>(l.cells) + 2.0 * ratio, c.dim) * std::pow(ratio, c.dim) *
-         static_cast<double>(n_cases);
+         static_cast<double>(n_cases) * per_pair;
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {

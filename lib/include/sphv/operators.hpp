@@ -4,7 +4,10 @@
 // is a descriptor (formulas.hpp) run by one loop (formulas/evaluate.hpp): in
 // parallel over rows, each row reduced by one thread in neighbour order, so
 // results do not depend on the thread count; nothing is allocated per pair.
+#include <any>
+#include <map>
 #include <span>
+#include <typeindex>
 #include <vector>
 
 #include "sphv/formulas.hpp"
@@ -44,6 +47,40 @@ std::vector<Vec<D>> vector_laplacian(LaplacianFormula formula, const Discretizat
 /// Divergence of the vector field w.
 template <int D>
 std::vector<double> divergence(DivergenceFormula formula, const Discretization<D>& d,
+                               std::span<const Vec<D>> w, const RowSelection& rows = {});
+
+/// The per-particle set-ups of the formulas that sum one before their terms
+/// (L_i and B_i of the Fatehi-Manzari Laplacians, docs/method.md §7; L_i of
+/// the corrected gradient). They depend on the particles, not on the field,
+/// so a caller that evaluates many fields on one discretization computes
+/// each once: the overloads below fill the cache on a formula's first use
+/// and start every later sum from it. Results are bit-identical with and
+/// without a cache (the same numbers are summed in the same order). Valid
+/// while the discretization's particles and neighbours stay as they were;
+/// not for use by two threads at once.
+template <int D>
+class SetupCache {
+ public:
+  explicit SetupCache(const Discretization<D>& d) : d_(&d) {}
+  const Discretization<D>& discretization() const { return *d_; }
+  /// How many formulas' set-ups it holds.
+  std::size_t size() const { return by_formula_.size(); }
+
+ private:
+  friend struct SetupCacheAccess;
+  const Discretization<D>* d_;
+  std::map<std::type_index, std::any> by_formula_;  ///< std::vector<F::Setup> by typeid(F)
+};
+
+/// As above, from a cache of d's set-ups.
+template <int D>
+std::vector<Vec<D>> gradient(GradientFormula formula, SetupCache<D>& cache,
+                             std::span<const double> f, const RowSelection& rows = {});
+template <int D>
+std::vector<double> laplacian(LaplacianFormula formula, SetupCache<D>& cache,
+                              std::span<const double> f, const RowSelection& rows = {});
+template <int D>
+std::vector<double> divergence(DivergenceFormula formula, SetupCache<D>& cache,
                                std::span<const Vec<D>> w, const RowSelection& rows = {});
 
 }  // namespace sphv
