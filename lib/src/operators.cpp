@@ -35,7 +35,15 @@ struct SetupCacheAccess {
   template <class F, int D, class Value>
   static auto evaluate(SetupCache<D>& cache, std::span<const Value> field, const RowSelection& rows) {
     const Discretization<D>& d = *cache.d_;
-    if constexpr (!formula::kKeepsSetup<F, D, Value>) {
+    if constexpr (formula::kLinear<F, formula::Pair<D, KernelOf<D, kernel_shape::Poly6>, true>>) {
+      // A linear formula keeps its whole rows: later fields are a sparse product.
+      if constexpr (requires { F::undefined_for(KernelType{}); })
+        if (F::undefined_for(d.W.type())) return formula::evaluate<F>(d, field, rows);  // NaN
+      using Kept = formula::LinearRows<F, D>;
+      std::any& slot = cache.by_formula_[std::type_index(typeid(F))];
+      if (!slot.has_value()) slot = formula::linear_rows<F>(formula::view_of(d), d.W);
+      return formula::evaluate<F>(formula::view_of(d), *std::any_cast<Kept>(&slot), field, rows);
+    } else if constexpr (!formula::kKeepsSetup<F, D, Value>) {
       return formula::evaluate<F>(d, field, rows);
     } else {
       if constexpr (requires { F::undefined_for(KernelType{}); })

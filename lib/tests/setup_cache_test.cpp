@@ -1,8 +1,9 @@
 // SetupCache (operators.hpp): every formula evaluated from a cache of its
-// per-particle set-ups gives the same bits as evaluated without one, on the
-// first call (which fills the cache) and on later ones (which read it), for
-// every row and for a selection of rows. The cache holds set-ups only for
-// the formulas that sum one in a pass of their own.
+// rows or set-ups gives the same bits as evaluated without one, on the first
+// call (which fills the cache) and on later ones (which read it), for every
+// row and for a selection of rows. The cache keeps a linear formula's rows
+// (set-ups and coefficients) and another formula's set-up where it is a pass
+// of its own.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -82,21 +83,23 @@ TEST(SetupCache, ChangesNoBit2D) {
 
 TEST(SetupCache, ChangesNoBit3D) { expect_cache_changes_no_bit<3>(KernelType::Quintic, 1.0 / 8); }
 
-TEST(SetupCache, HoldsOnlyTheSetupsThatTakeAPassOfTheirOwn) {
+TEST(SetupCache, KeepsLinearRowsAndSeparateSetups) {
   const auto system = jittered_box<2>(KernelType::WendlandC2, 1.0 / 16);
   const auto& d = system.discretization();
   std::vector<double> f(system.particles().size(), 1.0);
   SetupCache<2> cache(d);
-  // Brookshaw has no set-up; the difference Laplacian sums grad rho in the
-  // same pass as its terms: nothing to keep.
-  (void)laplacian<2>(LaplacianFormula::Brookshaw, cache, f);
-  (void)laplacian<2>(LaplacianFormula::Difference, cache, f);
+  // The basic Laplacian is a term in f_j (the self pair included), not
+  // linear in f_j - f_i, and has no set-up: nothing to keep.
+  (void)laplacian<2>(LaplacianFormula::Basic, cache, f);
   EXPECT_EQ(cache.size(), 0u);
+  // Linear formulas keep their rows, once each.
   (void)laplacian<2>(LaplacianFormula::FmExact, cache, f);
   (void)laplacian<2>(LaplacianFormula::FmExact, cache, f);
   EXPECT_EQ(cache.size(), 1u);
-  (void)laplacian<2>(LaplacianFormula::FatehiManzari, cache, f);
-  EXPECT_EQ(cache.size(), 2u);
+  (void)laplacian<2>(LaplacianFormula::Difference, cache, f);
+  (void)laplacian<2>(LaplacianFormula::Brookshaw, cache, f);
+  (void)gradient<2>(GradientFormula::Difference, cache, f);
+  EXPECT_EQ(cache.size(), 4u);
   EXPECT_EQ(&cache.discretization(), &d);
 }
 

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cli/command.hpp"
 #include "cli/external_run.hpp"
@@ -141,6 +142,13 @@ void print_profile(std::ostream& out, const Study& study, const StudyRun& res) {
   out << fmt::format("\nProfile (--profile): {:.1f} s in cases, {:.1f} s building the levels' geometry "
                      "(neighbours, densities; shared by the cases of a group), {:.1f} s in all\n",
                      cases_total, res.geometry_seconds, res.seconds);
+  if (!res.part_seconds.empty())
+    out << fmt::format("  parts (ranks or shards): {:.1f} s each, the slowest {:.1f} s over the mean; "
+                       "gathering and merging them on rank 0: {:.1f} s\n",
+                       fmt::join(res.part_seconds, " s, "),
+                       *std::max_element(res.part_seconds.begin(), res.part_seconds.end()) -
+                           res.seconds / static_cast<double>(res.part_seconds.size()),
+                       res.merge_seconds);
   out << fmt::format("  {:>9}  {:>6}  {}\n", "seconds", "share", "slowest cases");
   for (std::size_t r = 0; r < order.size() && r < kShown; ++r)
     out << fmt::format("  {:9.2f}  {:5.1f}%  {}\n", res.case_seconds[order[r]],

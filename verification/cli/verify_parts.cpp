@@ -1,5 +1,6 @@
 #include "cli/verify_parts.hpp"
 
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 
@@ -71,6 +72,7 @@ std::optional<StudyRun> run_across_ranks(const Study& study, RunOptions ro) {
   const ShardSpec part{rank + 1, ranks};
   ro.only = partition_cases(study, ranks)[static_cast<std::size_t>(rank)];
   const StudyRun mine = run_study(study, ro);
+  const auto t_merge = std::chrono::steady_clock::now();
   const std::vector<std::string> texts = gather_to_rank0(shard_json(study, part, mine).dump());
   if (rank != 0) return std::nullopt;
   std::vector<nlohmann::json> shards;
@@ -80,7 +82,9 @@ std::optional<StudyRun> run_across_ranks(const Study& study, RunOptions ro) {
     origins.push_back("rank " + std::to_string(r));
   }
   try {
-    return merge_shards(study, shards, origins);
+    StudyRun merged = merge_shards(study, shards, origins);
+    merged.merge_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_merge).count();
+    return merged;
   } catch (const StudyError& e) {
     throw StatusError(kExitError, e.what());
   }

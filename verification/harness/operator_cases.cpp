@@ -98,10 +98,18 @@ std::vector<std::string> all_formulas(const std::string& op) {
   return out;
 }
 
+/// The Fatehi-Manzari family's set-up (two SVDs per particle) makes it the
+/// dearest operator: per pair 1.7x the others in 2D and 8x in 3D, measured
+/// with `sphv verify --study full --profile`; the rest alike.
+double cost_per_pair(const CaseSpec& c) {
+  if (c.op != "laplacian" || (c.formula != "fm-exact" && c.formula != "fatehi-manzari")) return 1.0;
+  return c.dim == 3 ? 8.0 : 1.7;
+}
+
 const CaseRegistration kRegistration{CaseKind{
     "operator",
     "SPH gradient, Laplacian and divergence formulas against manufactured solutions (docs/method.md §3)",
-    validate, run<2>, run<3>, all_formulas, nullptr}};
+    validate, run<2>, run<3>, all_formulas, cost_per_pair}};
 
 }  // namespace
 }  // namespace sphv::harness

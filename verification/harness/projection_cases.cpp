@@ -207,10 +207,16 @@ std::vector<std::string> all_formulas(const std::string& op) {
   return out;
 }
 
-/// Measured with `sphv verify --study full --profile` (seconds per particle
-/// pair of the levels, against the operator cases' 0.02 us): a direct solve
-/// (spqr, cholmod) costs ~500 operator cases, cgnr's ~10^4 iterations ~15 000.
-double cost_per_pair(const CaseSpec& c) { return solver_of(c) == "cgnr" ? 15000.0 : 500.0; }
+/// Measured with `sphv verify --study full --profile` (microseconds per
+/// particle pair of the levels, against ~0.02 for an operator case): cgnr's
+/// ~10^4 iterations 200-250; a direct solve of the band system 6 in 2D and 27
+/// in 3D (fill-in grows with the dimension); of the mirrored system, half
+/// the unknowns' bandwidth, 2.5.
+double cost_per_pair(const CaseSpec& c) {
+  if (solver_of(c) == "cgnr") return 11000.0;
+  if (boundary_of(c) == BoundaryTreatment::Mirror) return 125.0;
+  return c.dim == 3 ? 1400.0 : 300.0;
+}
 
 const CaseRegistration kRegistration{CaseKind{
     "projection",

@@ -34,6 +34,12 @@ struct StudyRun {
   std::vector<double> case_seconds;
   double geometry_seconds = 0.0;
   double seconds = 0.0;
+  /// A merged run's parts (shards or ranks, in part order): each one's wall
+  /// seconds, and rank 0's seconds gathering and merging them (0 for
+  /// --merge, which reads files). Empty/0 for one process; not written to
+  /// results.json (time, not results), shown by --profile.
+  std::vector<double> part_seconds;
+  double merge_seconds = 0.0;
 };
 
 StudyRun run_study(const Study& study, const RunOptions& options = {});

@@ -192,6 +192,9 @@ StudyRun merge_shards(const Study& study, const std::vector<nlohmann::json>& sha
                              : fmt::format("--merge: case '{}' came from shard {}, the partition puts it in {}/{}",
                                            study.cases[i].name(), case_shard[i], k + 1, count));
   StudyRun out;
+  out.part_seconds.assign(static_cast<std::size_t>(count), 0.0);
+  for (const auto& j : shards)
+    out.part_seconds.at(static_cast<std::size_t>(j.at("shard").get<int>() - 1)) = j.at("seconds").get<double>();
   for (std::size_t i = 0; i < per_case.size(); ++i) {
     out.row_case.insert(out.row_case.end(), per_case[i].size(), i);
     out.rows.insert(out.rows.end(), std::make_move_iterator(per_case[i].begin()),

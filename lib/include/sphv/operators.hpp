@@ -49,15 +49,15 @@ template <int D>
 std::vector<double> divergence(DivergenceFormula formula, const Discretization<D>& d,
                                std::span<const Vec<D>> w, const RowSelection& rows = {});
 
-/// The per-particle set-ups of the formulas that sum one before their terms
-/// (L_i and B_i of the Fatehi-Manzari Laplacians, docs/method.md §7; L_i of
-/// the corrected gradient). They depend on the particles, not on the field,
-/// so a caller that evaluates many fields on one discretization computes
-/// each once: the overloads below fill the cache on a formula's first use
-/// and start every later sum from it. Results are bit-identical with and
-/// without a cache (the same numbers are summed in the same order). Valid
-/// while the discretization's particles and neighbours stay as they were;
-/// not for use by two threads at once.
+/// What a formula computes from the particles alone, kept for many fields
+/// on one discretization: a linear formula's rows (every row's set-up and
+/// every pair's coefficient c_ij, so that a later field is a sparse
+/// product), and another formula's per-particle set-up where it is a pass of
+/// its own. The overloads below fill it on a formula's first use. Results are
+/// bit-identical with and without a cache (the same numbers are summed in the
+/// same order). Memory: one coefficient per neighbour pair per linear
+/// formula used. Valid while the discretization's particles and neighbours
+/// stay as they were; not for use by two threads at once.
 template <int D>
 class SetupCache {
  public:
@@ -69,7 +69,7 @@ class SetupCache {
  private:
   friend struct SetupCacheAccess;
   const Discretization<D>* d_;
-  std::map<std::type_index, std::any> by_formula_;  ///< std::vector<F::Setup> by typeid(F)
+  std::map<std::type_index, std::any> by_formula_;  ///< LinearRows<F> or std::vector<F::Setup>, by typeid(F)
 };
 
 /// As above, from a cache of d's set-ups.

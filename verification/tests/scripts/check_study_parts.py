@@ -13,6 +13,7 @@ removed.
 import filecmp
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -27,6 +28,14 @@ def run(cmd):
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
         fail(f"{' '.join(cmd)} exited {p.returncode}:\n{p.stderr[-2000:]}")
+    return p
+
+
+def expect_parts_profile(out, where):
+    # --profile on a merged run shows each part's time and the merge's.
+    line = re.search(r"parts \(ranks or shards\): ([0-9.]+) s, ([0-9.]+) s each, .* rank 0: ([0-9.]+) s", out)
+    if not line:
+        fail(f"{where} --profile shows no line of the two parts' times:\n{out[-2000:]}")
 
 
 def without_provenance(path):
@@ -52,9 +61,11 @@ def main():
             n = len(json.load(open(f"{p}/shard.json"))["cases"])
             if not 0 < n < json.load(open(f"{p}/shard.json"))["study_cases"]:
                 fail(f"{p} holds {n} cases")
-        run(quick + ["--merge", "part2", "part1", "--check", "--out", "whole"])
+        p = run(quick + ["--merge", "part2", "part1", "--check", "--profile", "--out", "whole"])
+        expect_parts_profile(p.stdout, "--merge")
     elif mode == "ranks":
-        run([sys.argv[4], "-n", "2"] + quick + ["--check", "--out", "whole"])
+        p = run([sys.argv[4], "-n", "2"] + quick + ["--check", "--profile", "--out", "whole"])
+        expect_parts_profile(p.stdout, "mpirun -n 2")
         if json.load(open("whole/results.json"))["run"].get("ranks") != 2:
             fail("results.json's run does not record 2 ranks")
     else:

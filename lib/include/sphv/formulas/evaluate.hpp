@@ -273,6 +273,70 @@ std::vector<typename F::Setup> row_setups(const View<D>& v, const Kernel<D>& W) 
   return out;
 }
 
+/// A linear formula's rows, kept for many fields: every row's set-up and
+/// every pair's coefficient c_ij (before the finish), in the neighbour
+/// list's order (the self pair's slot unused). Applying them is a sparse
+/// product: the same numbers summed in the same order as evaluate_row, so
+/// the same bits.
+template <class F, int D>
+struct LinearRows {
+  using Setup = typename F::Setup;
+  using Probe = Pair<D, KernelOf<D, kernel_shape::Poly6>, true>;
+  using Coefficient = decltype(detail::coefficient_of<F>(std::declval<const Setup&>(), std::declval<const Probe&>()));
+  std::vector<Setup> setups;
+  std::vector<Coefficient> c;
+};
+
+/// Formula F's LinearRows on a view (F linear: kLinear).
+template <class F, int D>
+LinearRows<F, D> linear_rows(const View<D>& v, const Kernel<D>& W) {
+  LinearRows<F, D> out;
+  out.setups.resize(v.ps.size());
+  out.c.assign(v.nl.indices.size(), detail::zero<typename LinearRows<F, D>::Coefficient>());
+  visit_loop(v.ps, W, [&]<bool Wrap>(const auto& kernel) {
+    using K = std::decay_t<decltype(kernel)>;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < out.setups.size(); ++i) {
+      const K local = kernel;
+      const Row<D> row(v, i);
+      auto& s = out.setups[i];
+      if constexpr (detail::kHasSetup<F>) detail::run_setup<F, Wrap>(s, local, row);
+      for (std::uint64_t k = v.nl.offsets[i]; k < v.nl.offsets[i + 1]; ++k) {
+        const std::size_t j = v.nl.indices[k];
+        if (j != i) out.c[k] = detail::coefficient_of<F>(s, Pair<D, K, Wrap>(row, local, j));
+      }
+    }
+  });
+  return out;
+}
+
+/// Formula F at the selected rows from its LinearRows: evaluate<F>'s bits.
+template <class F, int D, class Value>
+auto evaluate(const View<D>& v, const LinearRows<F, D>& kept, std::span<const Value> field,
+              const RowSelection& rows = {}) {
+  const std::size_t n = v.ps.size();
+  detail::check_field_size(field.size(), n);
+  rows.check(n);
+  const std::size_t m = rows.size(n);
+  using Sum = decltype(detail::combine<F>(detail::plain(field[0] - field[0]), kept.c[0]));
+  using R = decltype(detail::finish_of<F>(kept.setups[0], std::declval<const Row<D>&>(), std::declval<const Sum&>()));
+  std::vector<R> out(m);
+  const Value* f = field.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t i = rows(k);
+    const Row<D> row(v, i);
+    const Value f_i = f[i];
+    Sum sum = detail::zero<Sum>();
+    for (std::uint64_t q = v.nl.offsets[i]; q < v.nl.offsets[i + 1]; ++q) {
+      const std::size_t j = v.nl.indices[q];
+      if (j != i) sum += detail::combine<F>(detail::plain(f[j] - f_i), kept.c[q]);
+    }
+    out[k] = detail::finish_of<F>(kept.setups[i], row, sum);
+  }
+  return out;
+}
+
 /// Formula F at the selected rows of a view with kernel W; NaN everywhere
 /// when F::undefined_for(kernel) says it has no value. The kernel's shape is
 /// chosen once, here, not per pair. `setups`, where not null, is
