@@ -291,7 +291,7 @@ const Registration kReg{"verify", [](CLI::App& app) {
   cmd->add_option("--print-study", o->print_study, "print a built-in study document and exit");
   cmd->add_flag("--profile", o->profile,
                 "print the slowest cases and the time by case kind (every case's time is in "
-                "results.json run.case_seconds)");
+                "results.json run.case_seconds); for ranks or --merge, each part's time and the merge's");
   cmd->add_option("--shard", o->shard,
                   "run part K of N (K/N, e.g. 2/4: job arrays, GNU parallel) into --out/shard.json; "
                   "cases sharing geometry stay together, parts balanced by estimated cost");
