@@ -30,8 +30,8 @@ struct DensityGradient {
 }  // namespace
 
 struct SetupCacheAccess {
-  /// Formula F applied to `field` from the cache's set-ups, computing them
-  /// on F's first use; formulas without a separate set-up run as they are.
+  /// Formula F applied to `field` from the cache's rows, computing them on
+  /// F's first use; a formula not linear in f_j - f_i runs as it is.
   template <class F, int D, class Value>
   static auto evaluate(SetupCache<D>& cache, std::span<const Value> field, const RowSelection& rows) {
     const Discretization<D>& d = *cache.d_;
@@ -43,15 +43,8 @@ struct SetupCacheAccess {
       std::any& slot = cache.by_formula_[std::type_index(typeid(F))];
       if (!slot.has_value()) slot = formula::linear_rows<F>(formula::view_of(d), d.W);
       return formula::evaluate<F>(formula::view_of(d), *std::any_cast<Kept>(&slot), field, rows);
-    } else if constexpr (!formula::kKeepsSetup<F, D, Value>) {
-      return formula::evaluate<F>(d, field, rows);
     } else {
-      if constexpr (requires { F::undefined_for(KernelType{}); })
-        if (F::undefined_for(d.W.type())) return formula::evaluate<F>(d, field, rows);  // NaN, no set-up
-      using Setups = std::vector<typename F::Setup>;
-      std::any& slot = cache.by_formula_[std::type_index(typeid(F))];
-      if (!slot.has_value()) slot = formula::row_setups<F>(formula::view_of(d), d.W);
-      return formula::evaluate<F>(formula::view_of(d), d.W, field, rows, std::any_cast<Setups>(&slot));
+      return formula::evaluate<F>(d, field, rows);
     }
   }
 };

@@ -2,8 +2,7 @@
 // rows or set-ups gives the same bits as evaluated without one, on the first
 // call (which fills the cache) and on later ones (which read it), for every
 // row and for a selection of rows. The cache keeps a linear formula's rows
-// (set-ups and coefficients) and another formula's set-up where it is a pass
-// of its own.
+// (set-ups and coefficients), and nothing for the other formulas.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -83,7 +82,7 @@ TEST(SetupCache, ChangesNoBit2D) {
 
 TEST(SetupCache, ChangesNoBit3D) { expect_cache_changes_no_bit<3>(KernelType::Quintic, 1.0 / 8); }
 
-TEST(SetupCache, KeepsLinearRowsAndSeparateSetups) {
+TEST(SetupCache, KeepsTheRowsOfLinearFormulas) {
   const auto system = jittered_box<2>(KernelType::WendlandC2, 1.0 / 16);
   const auto& d = system.discretization();
   std::vector<double> f(system.particles().size(), 1.0);

@@ -49,11 +49,12 @@ template <int D>
 std::vector<double> divergence(DivergenceFormula formula, const Discretization<D>& d,
                                std::span<const Vec<D>> w, const RowSelection& rows = {});
 
-/// What a formula computes from the particles alone, kept for many fields
-/// on one discretization: a linear formula's rows (every row's set-up and
-/// every pair's coefficient c_ij, so that a later field is a sparse
-/// product), and another formula's per-particle set-up where it is a pass of
-/// its own. The overloads below fill it on a formula's first use. Results are
+/// What a linear formula computes from the particles alone, kept for many
+/// fields on one discretization: its rows (every row's set-up, e.g. L_i and
+/// B_i of the Fatehi-Manzari family, and every pair's coefficient c_ij), so
+/// that a later field is a sparse product. Every formula with a set-up is
+/// linear; the others (BGAF, SGAF, the basic divergence and Laplacian) run
+/// as they are. The overloads below fill it on a formula's first use. Results are
 /// bit-identical with and without a cache (the same numbers are summed in the
 /// same order). Memory: one coefficient per neighbour pair per linear
 /// formula used. Valid while the discretization's particles and neighbours
@@ -63,13 +64,13 @@ class SetupCache {
  public:
   explicit SetupCache(const Discretization<D>& d) : d_(&d) {}
   const Discretization<D>& discretization() const { return *d_; }
-  /// How many formulas' set-ups it holds.
+  /// How many formulas' rows it holds.
   std::size_t size() const { return by_formula_.size(); }
 
  private:
   friend struct SetupCacheAccess;
   const Discretization<D>* d_;
-  std::map<std::type_index, std::any> by_formula_;  ///< LinearRows<F> or std::vector<F::Setup>, by typeid(F)
+  std::map<std::type_index, std::any> by_formula_;  ///< LinearRows<F, D>, by typeid(F)
 };
 
 /// As above, from a cache of d's set-ups.

@@ -128,20 +128,6 @@ void run_setup(typename F::Setup& s, const K& W, const Row<D>& row) {
   }
 }
 
-/// Whether F sums its set-up in a pass of its own before the terms (its
-/// terms or coefficients read it, or it takes several passes), rather than
-/// in the same pass: only then is a set-up kept for many fields a saving.
-template <class F, class P, class Value>
-constexpr bool separate_setup() {
-  if constexpr (!kHasSetup<F>) {
-    return false;
-  } else {
-    constexpr bool linear = requires(const P& p) { F::coefficient(p); } || kCoefficientReadsSetup<F, P>;
-    constexpr bool reads = linear ? kCoefficientReadsSetup<F, P> : kTermReadsSetup<F, P, Value>;
-    return setup_passes<F>() > 1 || reads;
-  }
-}
-
 inline void check_field_size(std::size_t got, std::size_t n) {
   if (got != n)
     throw std::invalid_argument("field has " + std::to_string(got) + " values for " +
@@ -170,11 +156,8 @@ inline constexpr bool kLinear = detail::kCoefficientReadsSetup<F, P> ||
 
 /// Formula F at particle i: finish(sum over the neighbour row). K is a
 /// KernelOf; Wrap = false if the set has no periodic direction.
-/// `given`, where not null, is row i's set-up computed beforehand
-/// (row_setups): the sum then starts from it instead of summing it again.
 template <class F, bool Wrap = true, class K, int D, class Value>
-auto evaluate_row(const View<D>& v, const K& kernel, std::span<const Value> field, std::size_t i,
-                  const typename F::Setup* given = nullptr) {
+auto evaluate_row(const View<D>& v, const K& kernel, std::span<const Value> field, std::size_t i) {
   const K W = kernel;  // a local copy: its constants live in registers
   using P = Pair<D, K, Wrap>;
   using Setup = typename F::Setup;
@@ -186,12 +169,7 @@ auto evaluate_row(const View<D>& v, const K& kernel, std::span<const Value> fiel
 
   const Row<D> row(v, i);
   Setup s{};
-  if constexpr (detail::kHasSetup<F> && !fused) {
-    if (given)
-      s = *given;
-    else
-      detail::run_setup<F, Wrap>(s, W, row);
-  }
+  if constexpr (detail::kHasSetup<F> && !fused) detail::run_setup<F, Wrap>(s, W, row);
   const Value f_i = field[i];
   const Value* f = field.data();
   auto contribution = [&](const P& p) {
@@ -247,30 +225,6 @@ std::uint64_t for_each_weight(const View<D>& v, const K& W, std::size_t i, Visit
     visit(k, j, detail::finish_of<F>(s, row, detail::coefficient_of<F>(s, P(row, W, j))));
   }
   return self;
-}
-
-/// Whether formula F, applied to fields of type Value, has a set-up worth
-/// keeping between fields (row_setups).
-template <class F, int D, class Value>
-inline constexpr bool kKeepsSetup =
-    detail::separate_setup<F, Pair<D, KernelOf<D, kernel_shape::Poly6>, true>, Value>();
-
-/// Formula F's set-up at every row of a view, in row order: what its sum
-/// starts from, which depends on the particles and not on the field (B_i
-/// and L_i of the Fatehi-Manzari family, docs/method.md §7). Evaluating
-/// from it gives the same bits as evaluating without it.
-template <class F, int D>
-std::vector<typename F::Setup> row_setups(const View<D>& v, const Kernel<D>& W) {
-  std::vector<typename F::Setup> out(v.ps.size());
-  visit_loop(v.ps, W, [&]<bool Wrap>(const auto& kernel) {
-    using K = std::decay_t<decltype(kernel)>;
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < out.size(); ++i) {
-      const K local = kernel;  // as evaluate_row: the kernel's constants in registers
-      detail::run_setup<F, Wrap>(out[i], local, Row<D>(v, i));
-    }
-  });
-  return out;
 }
 
 /// A linear formula's rows, kept for many fields: every row's set-up and
@@ -339,12 +293,10 @@ auto evaluate(const View<D>& v, const LinearRows<F, D>& kept, std::span<const Va
 
 /// Formula F at the selected rows of a view with kernel W; NaN everywhere
 /// when F::undefined_for(kernel) says it has no value. The kernel's shape is
-/// chosen once, here, not per pair. `setups`, where not null, is
-/// row_setups<F>(v, W) (indexed by particle, not by selected row).
+/// chosen once, here, not per pair.
 template <class F, int D, class Value>
 auto evaluate(const View<D>& v, const Kernel<D>& W, std::span<const Value> field,
-              const RowSelection& rows = {},
-              const std::vector<typename F::Setup>* setups = nullptr) {
+              const RowSelection& rows = {}) {
   const std::size_t n = v.ps.size();
   detail::check_field_size(field.size(), n);
   rows.check(n);
@@ -359,10 +311,7 @@ auto evaluate(const View<D>& v, const Kernel<D>& W, std::span<const Value> field
   }
   visit_loop(v.ps, W, [&]<bool Wrap>(const auto& K) {
 #pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < m; ++k) {
-      const std::size_t i = rows(k);
-      out[k] = evaluate_row<F, Wrap>(v, K, field, i, setups ? &(*setups)[i] : nullptr);
-    }
+    for (std::size_t k = 0; k < m; ++k) out[k] = evaluate_row<F, Wrap>(v, K, field, rows(k));
   });
   return out;
 }
