@@ -31,6 +31,7 @@
 #include <nlohmann/json.hpp>
 
 #include "harness/field_properties.hpp"
+#include "harness/field_samples.hpp"
 #include "sphv/formulas.hpp"
 #include "sphv/kernel.hpp"
 #include "sphv/layout.hpp"
@@ -121,6 +122,10 @@ struct LevelGeometry {
   /// for the next field: the runner runs a level's cases one after another,
   /// so no two threads share it. Bit-identical to evaluating without it.
   mutable SetupCache<D> setups;
+  /// The manufactured fields at this level's particles, with their exact
+  /// derivatives (field_samples.hpp), kept for the next case; as `setups`,
+  /// one thread at a time.
+  mutable FieldSamples<D> fields{ps};
 
   std::size_t n_fluid() const { return ps.count(Kind::Fluid); }
 };

@@ -80,20 +80,20 @@ std::vector<ResultRow> run(const CaseSpec& c, const LevelGeometry<D>& g) {
   const auto values = read_values(file, lv["case_line"].get<std::string>(), values_columns(c.op, D), n);
   std::vector<double> err(ps.size(), 0.0);
   if (c.op == "divergence") {
-    const auto& F = cached_field<expr::VectorField>(c.field_expr, D);
+    const auto& exact = g.fields.divergences(c.field_expr);
     for (std::size_t i = 0; i < ps.size(); ++i)
-      if (ps.is_fluid(i)) err[i] = std::abs(values[0][i] - F.template divergence<D>(ps.x[i]));
+      if (ps.is_fluid(i)) err[i] = std::abs(values[0][i] - exact[i]);
   } else if (c.op == "laplacian") {
-    const auto& F = cached_field<expr::ScalarField>(c.field_expr, D);
+    const auto& exact = g.fields.laplacians(c.field_expr);
     for (std::size_t i = 0; i < ps.size(); ++i)
-      if (ps.is_fluid(i)) err[i] = std::abs(values[0][i] - F.template laplacian<D>(ps.x[i]));
+      if (ps.is_fluid(i)) err[i] = std::abs(values[0][i] - exact[i]);
   } else {
-    const auto& F = cached_field<expr::ScalarField>(c.field_expr, D);
+    const auto& exact = g.fields.gradients(c.field_expr);
     for (std::size_t i = 0; i < ps.size(); ++i) {
       if (!ps.is_fluid(i)) continue;
       Vec<D> gi;
       for (int a = 0; a < D; ++a) gi[a] = values[static_cast<std::size_t>(a)][i];
-      err[i] = (gi - F.template gradient<D>(ps.x[i])).norm();  // as operator_cases.cpp
+      err[i] = (gi - exact[i]).norm();  // as operator_cases.cpp
     }
   }
   return error_rows<D>(c, g, err);

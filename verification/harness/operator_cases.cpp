@@ -60,29 +60,28 @@ std::vector<ResultRow> run(const CaseSpec& c, const LevelGeometry<D>& g) {
   const auto& ps = g.ps;
   std::vector<double> err(ps.size(), 0.0);
   if (c.op == "divergence") {
-    const auto& F = cached_field<expr::VectorField>(c.field_expr, D);
-    std::vector<Vec<D>> w(ps.size());
-    for (std::size_t i = 0; i < ps.size(); ++i) w[i] = F.template value<D>(ps.x[i]);
+    const auto& w = g.fields.vector_values(c.field_expr);
+    const auto& exact = g.fields.divergences(c.field_expr);
     const auto div = divergence<D>(*parse_divergence_formula(c.formula), g.setups, w);
     for (std::size_t i = 0; i < ps.size(); ++i)
-      if (ps.is_fluid(i)) err[i] = std::abs(div[i] - F.template divergence<D>(ps.x[i]));
+      if (ps.is_fluid(i)) err[i] = std::abs(div[i] - exact[i]);
     return error_rows<D>(c, g, err);
   }
-  const auto& F = cached_field<expr::ScalarField>(c.field_expr, D);
-  std::vector<double> f(ps.size());
-  for (std::size_t i = 0; i < ps.size(); ++i) f[i] = F.template value<D>(ps.x[i]);
+  const auto& f = g.fields.values(c.field_expr);
   if (c.op == "gradient") {
+    const auto& exact = g.fields.gradients(c.field_expr);
     const auto grad = gradient<D>(*parse_gradient_formula(c.formula), g.setups, f);
     for (std::size_t i = 0; i < ps.size(); ++i)
-      if (ps.is_fluid(i)) err[i] = (grad[i] - F.template gradient<D>(ps.x[i])).norm();
+      if (ps.is_fluid(i)) err[i] = (grad[i] - exact[i]).norm();
   } else {
+    const auto& exact = g.fields.laplacians(c.field_expr);
     const auto formula = *parse_laplacian_formula(c.formula);
     const bool mutant =
         formula == LaplacianFormula::Difference && mutation_of(c) == kMutationDropGradRho;
     const auto lap = mutant ? difference_laplacian_without_grad_rho<D>(g.disc, f)
                             : laplacian<D>(formula, g.setups, f);
     for (std::size_t i = 0; i < ps.size(); ++i)
-      if (ps.is_fluid(i)) err[i] = std::abs(lap[i] - F.template laplacian<D>(ps.x[i]));
+      if (ps.is_fluid(i)) err[i] = std::abs(lap[i] - exact[i]);
   }
   return error_rows<D>(c, g, err);
 }
