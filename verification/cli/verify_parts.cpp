@@ -70,19 +70,29 @@ std::optional<StudyRun> run_across_ranks(const Study& study, RunOptions ro) {
                                    parallel_size(), c.name()));
   const int ranks = parallel_size(), rank = parallel_rank();
   const ShardSpec part{rank + 1, ranks};
-  ro.only = partition_cases(study, ranks)[static_cast<std::size_t>(rank)];
-  const StudyRun mine = run_study(study, ro);
-  const auto t_merge = std::chrono::steady_clock::now();
-  const std::vector<std::string> texts = gather_to_rank0(shard_json(study, part, mine).dump());
-  if (rank != 0) return std::nullopt;
-  std::vector<nlohmann::json> shards;
-  std::vector<std::string> origins;
-  for (std::size_t r = 0; r < texts.size(); ++r) {
-    shards.push_back(nlohmann::json::parse(texts[r]));
-    origins.push_back("rank " + std::to_string(r));
+  // Each rank takes the next group when it finishes one: the estimate of a
+  // group's cost orders the groups (largest first) but does not decide who
+  // runs them, so no rank idles while another works through a misjudged one.
+  StudyRun mine;
+  {
+    SharedCounter tickets;
+    ro.next_group = [&tickets] { return tickets.next(); };
+    mine = run_study(study, ro);
   }
+  const auto t_merge = std::chrono::steady_clock::now();
+  // Rank 0 keeps its own rows as they are; the others send theirs as shard
+  // documents (lossless JSON, docs/formats.md §4.3).
+  const std::vector<std::string> texts = gather_to_rank0(rank == 0 ? std::string() : shard_json(study, part, mine).dump());
+  if (rank != 0) return std::nullopt;
   try {
-    StudyRun merged = merge_shards(study, shards, origins);
+    std::vector<ShardPart> parts;
+    std::vector<std::string> origins;
+    for (std::size_t r = 0; r < texts.size(); ++r) {
+      origins.push_back("rank " + std::to_string(r));
+      parts.push_back(r == 0 ? part_of_run(std::move(mine), part)
+                             : read_part(study, nlohmann::json::parse(texts[r]), origins.back()));
+    }
+    StudyRun merged = merge_parts(study, std::move(parts), origins, PartAssignment::dynamic);
     merged.merge_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_merge).count();
     return merged;
   } catch (const StudyError& e) {

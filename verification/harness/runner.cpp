@@ -41,9 +41,11 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// `done`: the estimated cost done before this group, on the progress bar's
+// scale; each level adds its own.
 template <int D>
 void run_group(const std::vector<const CaseSpec*>& group, std::vector<std::vector<ResultRow>>& out,
-               const std::vector<std::size_t>& slot, double& done, double total,
+               const std::vector<std::size_t>& slot, double done, double total,
                const RunOptions& opt, StudyRun& timing) {
   const CaseSpec& first = *group.front();
   const auto& kind_of = [](const CaseSpec& c) -> const CaseKind& { return find_case_kind(c.kind); };
@@ -117,15 +119,21 @@ double group_cost(const Study& study, const std::vector<std::size_t>& cases) {
   return total;
 }
 
+// (estimated cost, position in g.order), largest first; ties in study order.
+std::vector<std::pair<double, std::size_t>> groups_by_cost(const Study& study, const GeometryGroups& g) {
+  std::vector<std::pair<double, std::size_t>> by_cost;
+  for (std::size_t k = 0; k < g.order.size(); ++k)
+    by_cost.emplace_back(group_cost(study, g.cases.at(g.order[k])), k);
+  std::stable_sort(by_cost.begin(), by_cost.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  return by_cost;
+}
+
 }  // namespace
 
 std::vector<std::vector<std::size_t>> partition_cases(const Study& study, int parts) {
   if (parts < 1) throw std::invalid_argument("partition_cases: parts must be >= 1");
   const GeometryGroups g = group_cases(study, {});
-  std::vector<std::pair<double, std::size_t>> by_cost;  // (cost, group position)
-  for (std::size_t k = 0; k < g.order.size(); ++k)
-    by_cost.emplace_back(group_cost(study, g.cases.at(g.order[k])), k);
-  std::stable_sort(by_cost.begin(), by_cost.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  const auto by_cost = groups_by_cost(study, g);
   std::vector<double> load(static_cast<std::size_t>(parts), 0.0);
   std::vector<std::vector<std::size_t>> out(static_cast<std::size_t>(parts));
   for (const auto& [cost, k] : by_cost) {
@@ -143,21 +151,37 @@ StudyRun run_study(const Study& study, const RunOptions& opt) {
   for (std::size_t i : opt.only)
     if (i >= study.cases.size()) throw std::invalid_argument("run_study: case index out of range");
   // Group cases by geometry, keeping the study order of groups and of cases.
-  const GeometryGroups grouped = group_cases(study, opt.only);
-  const auto& order = grouped.order;
+  const bool dynamic = static_cast<bool>(opt.next_group);
+  const GeometryGroups grouped = group_cases(study, dynamic ? std::vector<std::size_t>{} : opt.only);
   const auto& groups = grouped.cases;
-  double total = 0.0, done = 0.0;
-  for (const auto& key : order) total += group_cost(study, groups.at(key));
   std::vector<std::vector<ResultRow>> per_case(study.cases.size());
   StudyRun out;
   out.case_seconds.assign(study.cases.size(), 0.0);
-  for (const auto& key : order) {
+  const auto run = [&](const std::string& key, double done, double total) {
     std::vector<const CaseSpec*> group;
     for (std::size_t i : groups.at(key)) group.push_back(&study.cases[i]);
     if (group.front()->dim == 2)
       run_group<2>(group, per_case, groups.at(key), done, total, opt, out);
     else
       run_group<3>(group, per_case, groups.at(key), done, total, opt, out);
+  };
+  if (dynamic) {
+    // Progress is what every rank has taken so far: the groups before this
+    // ticket, plus this group's levels.
+    const auto by_cost = groups_by_cost(study, grouped);
+    double total = 0.0;
+    for (const auto& [cost, k] : by_cost) total += cost;
+    std::vector<double> before(by_cost.size(), 0.0);
+    for (std::size_t t = 1; t < by_cost.size(); ++t) before[t] = before[t - 1] + by_cost[t - 1].first;
+    for (long t = opt.next_group(); t >= 0 && static_cast<std::size_t>(t) < by_cost.size(); t = opt.next_group())
+      run(grouped.order[by_cost[static_cast<std::size_t>(t)].second], before[static_cast<std::size_t>(t)], total);
+  } else {
+    double total = 0.0, done = 0.0;
+    for (const auto& key : grouped.order) total += group_cost(study, groups.at(key));
+    for (const auto& key : grouped.order) {
+      run(key, done, total);
+      done += group_cost(study, groups.at(key));
+    }
   }
   for (std::size_t i = 0; i < per_case.size(); ++i) {
     out.row_case.insert(out.row_case.end(), per_case[i].size(), i);

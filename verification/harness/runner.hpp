@@ -21,6 +21,13 @@ struct RunOptions {
   /// Run only these cases (indices into Study::cases); empty: every case.
   /// A shard's or an MPI rank's part (partition_cases).
   std::vector<std::size_t> only;
+  /// Dynamic balancing (MPI ranks sharing a SharedCounter): when set, the
+  /// groups of cases that share their levels' geometry are taken largest
+  /// estimated cost first, and this run does group t of that order for each
+  /// ticket t this returns, until a ticket is past the last group. Every
+  /// rank calling it on one shared counter runs each group exactly once;
+  /// which rank runs which does not change a row. Ignores `only`.
+  std::function<long()> next_group;
 };
 
 struct StudyRun {

@@ -129,58 +129,70 @@ nlohmann::json read_shard(const std::filesystem::path& dir) {
   }
 }
 
-StudyRun merge_shards(const Study& study, const std::vector<nlohmann::json>& shards,
-                      const std::vector<std::string>& origins) {
-  if (shards.empty()) throw StudyError("--merge: no shards");
-  const std::string digest = study_digest(study);
-  std::vector<std::vector<ResultRow>> per_case(study.cases.size());
-  std::vector<double> case_seconds(study.cases.size(), 0.0);
-  double geometry_seconds = 0.0;
-  std::vector<int> case_shard(study.cases.size(), 0);
-  std::set<int> seen;
-  int count = 0;
-  double seconds = 0.0;
-  for (std::size_t s = 0; s < shards.size(); ++s) {
-    const auto& j = shards[s];
-    const std::string& where = origins.at(s);
-    auto fail = [&](const std::string& what) { return StudyError(fmt::format("{}: {}", where, what)); };
-    try {
-      if (j.value("format", "") != kFormat || j.value("version", 0) != kVersion)
-        throw fail(fmt::format("not a shard file (format \"{}\" version {} expected)", kFormat, kVersion));
-      if (j.at("study").get<std::string>() != study.name || j.at("study_digest").get<std::string>() != digest)
-        throw fail(fmt::format("a shard of study '{}' (digest {}), not of '{}' ({}): run every shard and the "
-                               "merge on the same study",
-                               j.at("study").get<std::string>(), j.at("study_digest").get<std::string>(),
-                               study.name, digest));
-      const int n = j.at("shards").get<int>(), k = j.at("shard").get<int>();
-      if (count == 0) count = n;
-      if (n != count) throw fail(fmt::format("is part of {} shards, the others of {}", n, count));
-      if (!seen.insert(k).second) throw fail(fmt::format("shard {}/{} appears twice", k, n));
-      seconds += j.at("seconds").get<double>();
-      geometry_seconds += j.value("geometry_seconds", 0.0);
-      for (const auto& cj : j.at("cases")) {
-        const auto i = cj.at("index").get<std::size_t>();
-        if (i >= study.cases.size() || cj.at("name").get<std::string>() != study.cases[i].name())
-          throw fail(fmt::format("case {} '{}' is not the study's", i, cj.at("name").get<std::string>()));
-        if (case_shard[i] != 0)
-          throw fail(fmt::format("case '{}' is also in shard {}", study.cases[i].name(), case_shard[i]));
-        case_shard[i] = k;
-        case_seconds[i] = cj.value("seconds", 0.0);
-        for (const auto& rj : cj.at("rows")) {
-          ResultRow r = row_of(rj, study.name);
-          if (rj.at("has_field_properties").get<bool>()) r.field_properties = study.cases[i].field_properties;
-          per_case[i].push_back(std::move(r));
-        }
+ShardPart read_part(const Study& study, const nlohmann::json& j, const std::string& where) {
+  auto fail = [&](const std::string& what) { return StudyError(fmt::format("{}: {}", where, what)); };
+  ShardPart part;
+  try {
+    if (j.value("format", "") != kFormat || j.value("version", 0) != kVersion)
+      throw fail(fmt::format("not a shard file (format \"{}\" version {} expected)", kFormat, kVersion));
+    const std::string digest = study_digest(study);
+    if (j.at("study").get<std::string>() != study.name || j.at("study_digest").get<std::string>() != digest)
+      throw fail(fmt::format("a shard of study '{}' (digest {}), not of '{}' ({}): run every shard and the "
+                             "merge on the same study",
+                             j.at("study").get<std::string>(), j.at("study_digest").get<std::string>(),
+                             study.name, digest));
+    part.spec = {j.at("shard").get<int>(), j.at("shards").get<int>()};
+    if (part.spec.count < 1 || part.spec.index < 1 || part.spec.index > part.spec.count)
+      throw fail(fmt::format("shard {}/{}: K/N needs 1 <= K <= N", part.spec.index, part.spec.count));
+    part.seconds = j.at("seconds").get<double>();
+    part.geometry_seconds = j.value("geometry_seconds", 0.0);
+    for (const auto& cj : j.at("cases")) {
+      const auto i = cj.at("index").get<std::size_t>();
+      if (i >= study.cases.size() || cj.at("name").get<std::string>() != study.cases[i].name())
+        throw fail(fmt::format("case {} '{}' is not the study's", i, cj.at("name").get<std::string>()));
+      part.cases.push_back(i);
+      part.case_seconds.push_back(cj.value("seconds", 0.0));
+      auto& rows = part.rows.emplace_back();
+      for (const auto& rj : cj.at("rows")) {
+        ResultRow r = row_of(rj, study.name);
+        if (rj.at("has_field_properties").get<bool>()) r.field_properties = study.cases[i].field_properties;
+        rows.push_back(std::move(r));
       }
-    } catch (const nlohmann::json::exception& e) {
-      throw fail(std::string("malformed shard: ") + e.what());
     }
+  } catch (const nlohmann::json::exception& e) {
+    throw fail(std::string("malformed shard: ") + e.what());
   }
-  if (static_cast<int>(seen.size()) != count) {
-    std::string missing;
-    for (int k = 1; k <= count; ++k)
-      if (!seen.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
-    throw StudyError(fmt::format("--merge: shards {} of {} are missing", missing, count));
+  return part;
+}
+
+ShardPart part_of_run(StudyRun run, ShardSpec spec) {
+  if (run.row_case.size() != run.rows.size()) throw std::logic_error("part_of_run: rows without their cases");
+  ShardPart part;
+  part.spec = spec;
+  part.seconds = run.seconds;
+  part.geometry_seconds = run.geometry_seconds;
+  for (std::size_t k = 0; k < run.rows.size(); ++k) {
+    const std::size_t i = run.row_case[k];
+    if (part.cases.empty() || part.cases.back() != i) {
+      part.cases.push_back(i);
+      part.case_seconds.push_back(i < run.case_seconds.size() ? run.case_seconds[i] : 0.0);
+      part.rows.emplace_back();
+    }
+    part.rows.back().push_back(std::move(run.rows[k]));
+  }
+  return part;
+}
+
+namespace {
+
+/// Throws unless every case has rows, from the part the assignment allows.
+void check_assignment(const Study& study, const std::vector<int>& case_shard, int count,
+                      PartAssignment assignment) {
+  if (assignment == PartAssignment::dynamic) {
+    for (std::size_t i = 0; i < study.cases.size(); ++i)
+      if (case_shard[i] == 0)
+        throw StudyError(fmt::format("--merge: case '{}' has no rows (no rank ran it)", study.cases[i].name()));
+    return;
   }
   const auto parts = partition_cases(study, count);
   for (std::size_t k = 0; k < parts.size(); ++k)
@@ -191,20 +203,60 @@ StudyRun merge_shards(const Study& study, const std::vector<nlohmann::json>& sha
                                            study.cases[i].name(), k + 1, count)
                              : fmt::format("--merge: case '{}' came from shard {}, the partition puts it in {}/{}",
                                            study.cases[i].name(), case_shard[i], k + 1, count));
+}
+
+}  // namespace
+
+StudyRun merge_parts(const Study& study, std::vector<ShardPart> parts, const std::vector<std::string>& origins,
+                     PartAssignment assignment) {
+  if (parts.empty()) throw StudyError("--merge: no shards");
+  std::vector<std::vector<ResultRow>> per_case(study.cases.size());
   StudyRun out;
+  out.case_seconds.assign(study.cases.size(), 0.0);
+  std::vector<int> case_shard(study.cases.size(), 0);
+  std::set<int> seen;
+  const int count = parts.front().spec.count;
   out.part_seconds.assign(static_cast<std::size_t>(count), 0.0);
-  for (const auto& j : shards)
-    out.part_seconds.at(static_cast<std::size_t>(j.at("shard").get<int>() - 1)) = j.at("seconds").get<double>();
+  for (std::size_t s = 0; s < parts.size(); ++s) {
+    ShardPart& p = parts[s];
+    auto fail = [&](const std::string& what) { return StudyError(fmt::format("{}: {}", origins.at(s), what)); };
+    const auto [k, n] = p.spec;
+    if (n != count) throw fail(fmt::format("is part of {} shards, the others of {}", n, count));
+    if (!seen.insert(k).second) throw fail(fmt::format("shard {}/{} appears twice", k, n));
+    out.seconds += p.seconds;
+    out.geometry_seconds += p.geometry_seconds;
+    out.part_seconds.at(static_cast<std::size_t>(k - 1)) = p.seconds;
+    for (std::size_t c = 0; c < p.cases.size(); ++c) {
+      const std::size_t i = p.cases[c];
+      if (case_shard[i] != 0)
+        throw fail(fmt::format("case '{}' is also in shard {}", study.cases[i].name(), case_shard[i]));
+      case_shard[i] = k;
+      out.case_seconds[i] = p.case_seconds[c];
+      per_case[i] = std::move(p.rows[c]);
+    }
+  }
+  if (static_cast<int>(seen.size()) != count) {
+    std::string missing;
+    for (int k = 1; k <= count; ++k)
+      if (!seen.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
+    throw StudyError(fmt::format("--merge: shards {} of {} are missing", missing, count));
+  }
+  check_assignment(study, case_shard, count, assignment);
   for (std::size_t i = 0; i < per_case.size(); ++i) {
     out.row_case.insert(out.row_case.end(), per_case[i].size(), i);
     out.rows.insert(out.rows.end(), std::make_move_iterator(per_case[i].begin()),
                     std::make_move_iterator(per_case[i].end()));
   }
   fill_observed_orders(out.rows);
-  out.case_seconds = std::move(case_seconds);
-  out.geometry_seconds = geometry_seconds;
-  out.seconds = seconds;
   return out;
+}
+
+StudyRun merge_shards(const Study& study, const std::vector<nlohmann::json>& shards,
+                      const std::vector<std::string>& origins, PartAssignment assignment) {
+  if (shards.empty()) throw StudyError("--merge: no shards");
+  std::vector<ShardPart> parts;
+  for (std::size_t s = 0; s < shards.size(); ++s) parts.push_back(read_part(study, shards[s], origins.at(s)));
+  return merge_parts(study, std::move(parts), origins, assignment);
 }
 
 }  // namespace sphv::harness

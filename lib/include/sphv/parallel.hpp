@@ -15,6 +15,7 @@
 // that never calls MPI itself.
 //
 // sphv built without PETSc: the session does nothing, there is one rank.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,29 @@ int parallel_size();
 /// calls it); the other ranks get an empty vector. One rank: {text}.
 /// (`mpirun -n R sphv verify` gathers the ranks' rows with it.)
 std::vector<std::string> gather_to_rank0(const std::string& text);
+/// A ticket counter that every rank shares: next() hands out 0, 1, 2, ...,
+/// each number to exactly one rank, in the order the ranks ask. Construction
+/// and destruction are collective (every rank, in the same order). It lets
+/// ranks take work as they finish it (`mpirun -n R sphv verify` deals a
+/// study's geometry groups with it) instead of splitting it up front by an
+/// estimate. One rank: a plain counter.
+///
+/// MPI one-sided (MPI_Fetch_and_op on a window on rank 0). Within one node
+/// the counter is shared memory and never waits for rank 0; across nodes an
+/// MPI without hardware atomics may answer only when rank 0 next calls MPI,
+/// which delays a ticket but cannot lose or repeat one.
+class SharedCounter {
+ public:
+  SharedCounter();
+  ~SharedCounter();
+  SharedCounter(const SharedCounter&) = delete;
+  SharedCounter& operator=(const SharedCounter&) = delete;
+  long next();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 /// True when sphv was built with PETSc (the petsc-* solvers exist).
 bool petsc_available();
 /// Why PETSc cannot parse an options string (SolverOptions::petsc_options),

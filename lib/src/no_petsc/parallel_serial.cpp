@@ -10,6 +10,12 @@ ParallelSession::~ParallelSession() = default;
 int parallel_rank() { return 0; }
 int parallel_size() { return 1; }
 std::vector<std::string> gather_to_rank0(const std::string& text) { return {text}; }
+struct SharedCounter::Impl {
+  long value = 0;
+};
+SharedCounter::SharedCounter() : impl_(std::make_unique<Impl>()) {}
+SharedCounter::~SharedCounter() = default;
+long SharedCounter::next() { return impl_->value++; }
 bool petsc_available() { return false; }
 std::string petsc_options_error(const std::string& options) {
   return options.empty() ? std::string() : "sphv was built without PETSc (SPHV_WITH_PETSC=OFF)";

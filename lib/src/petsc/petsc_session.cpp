@@ -169,6 +169,49 @@ std::vector<std::string> gather_to_rank0(const std::string& text) {
   return out;
 }
 
+struct SharedCounter::Impl {
+  bool mpi = false;
+  MPI_Comm comm = MPI_COMM_NULL;
+  MPI_Win win = MPI_WIN_NULL;
+  long* base = nullptr;  ///< rank 0: the count; elsewhere an empty window
+  long serial = 0;       ///< without MPI
+};
+
+SharedCounter::SharedCounter() : impl_(std::make_unique<Impl>()) {
+  int up = 0, down = 0;
+  MPI_Initialized(&up);
+  MPI_Finalized(&down);
+  if (!up || down) return;
+  impl_->mpi = true;
+  impl_->comm = PetscInitializeCalled ? PETSC_COMM_WORLD : MPI_COMM_WORLD;
+  int rank = 0;
+  MPI_Comm_rank(impl_->comm, &rank);
+  const MPI_Aint bytes = rank == 0 ? static_cast<MPI_Aint>(sizeof(long)) : 0;
+  if (MPI_Win_allocate(bytes, sizeof(long), MPI_INFO_NULL, impl_->comm, &impl_->base, &impl_->win) !=
+      MPI_SUCCESS)
+    throw std::runtime_error("SharedCounter: MPI_Win_allocate failed");
+  if (rank == 0) {  // a local store into a window belongs in an access epoch
+    MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, impl_->win);
+    *impl_->base = 0;
+    MPI_Win_unlock(0, impl_->win);
+  }
+  MPI_Barrier(impl_->comm);  // the zero is in place before any rank asks
+}
+
+SharedCounter::~SharedCounter() {
+  if (impl_->mpi) MPI_Win_free(&impl_->win);
+}
+
+long SharedCounter::next() {
+  if (!impl_->mpi) return impl_->serial++;
+  const long one = 1;
+  long got = 0;
+  MPI_Win_lock(MPI_LOCK_SHARED, 0, 0, impl_->win);
+  MPI_Fetch_and_op(&one, &got, MPI_LONG, 0, 0, MPI_SUM, impl_->win);
+  MPI_Win_unlock(0, impl_->win);
+  return got;
+}
+
 bool petsc_available() { return true; }
 
 std::string petsc_options_error(const std::string& options) {
