@@ -192,6 +192,10 @@ sphv_bad_input(verify_merge_same_shard_twice
 sphv_bad_input(verify_merge_other_study
   SHELL "'@SPHV@' verify --study '${SMALL_STUDY}' --quiet --shard 1/1 --out '@W@/p1' && exec '@SPHV@' verify --study quick --merge '@W@/p1' --out '@W@/out'"
   EXIT 1 OUT "out/results.csv" REGEX "a shard of study 'external-small' \\(digest [0-9a-f]+\\), not of 'quick'")
+# A hand-edited shard number: 1/1 relabelled 2/1.
+sphv_bad_input(verify_merge_shard_number_out_of_range
+  SHELL "'@SPHV@' verify --study '${SMALL_STUDY}' --quiet --shard 1/1 --out '@W@/p1' && sed -i 's/\\(.shard.\\):1,/\\1:2,/' '@W@/p1/shard.json' && exec '@SPHV@' verify --study '${SMALL_STUDY}' --merge '@W@/p1' --out '@W@/out'"
+  EXIT 1 OUT "out/results.csv" REGEX "shard.json: shard 2/1: K/N needs 1 <= K <= N")
 
 # ---- the projection (sphv project) ------------------------------------------------
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/../cli/cmd_project.cpp")
