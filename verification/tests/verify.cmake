@@ -3,8 +3,8 @@
 #  verify_quick_check       sphv verify --study quick --check: every theory check of
 #                           the quick study and its stored baseline (labels verification;quick)
 #  verify_default_check     the default study, the same (label slow: minutes)
-#  verify.full_check        the full study (every kernel), the same (label slow: ~20 minutes
-#                           on 2 shared cores); the summary prints the not-applicable and
+#  verify.full_check        the full study (every kernel), the same (label slow: about 4
+#                           minutes on 2 idle cores, one process); the summary prints the not-applicable and
 #                           excluded counts of every check
 #  verify_detects_mutation  proves the checks can fail: with the hidden developer option
 #                           --mutate drop-grad-rho (the difference Laplacian without its
