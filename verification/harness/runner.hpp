@@ -19,7 +19,7 @@ struct RunOptions {
   /// Developer option: a mutation name put into every case's params (mutants.hpp).
   std::string mutation;
   /// Run only these cases (indices into Study::cases); empty: every case.
-  /// A shard's or an MPI rank's part (partition_cases).
+  /// A shard's part (partition_cases); MPI ranks use next_group instead.
   std::vector<std::size_t> only;
   /// Dynamic balancing (MPI ranks sharing a SharedCounter): when set, the
   /// groups of cases that share their levels' geometry are taken largest

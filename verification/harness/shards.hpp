@@ -3,11 +3,11 @@
 // runs part K of partition_cases(study, N) and writes DIR/shard.json, its
 // rows without checks; `sphv verify --merge DIR...` puts the N parts together
 // and judges them as one run; `mpirun -n R sphv verify` does both in one go
-// (the ranks take groups of cases from a shared counter, rank 0 merges). The merged table is the same,
-// byte for byte, as one run's: rows are stored losslessly (JSON numbers read
-// back to the same doubles) and put back in study order, and everything
-// computed from them (observed orders, fits, checks) is computed after the
-// merge, from all of them.
+// (the ranks take groups of cases from a shared counter, rank 0 merges). The
+// merged table is the same, byte for byte, as one run's: rows are stored
+// losslessly (JSON numbers read back to the same doubles) and put back in
+// study order, and everything computed from them (observed orders, fits,
+// checks) is computed after the merge, from all of them.
 #include <filesystem>
 #include <string>
 #include <vector>
