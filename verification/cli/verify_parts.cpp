@@ -82,7 +82,8 @@ std::optional<StudyRun> run_across_ranks(const Study& study, RunOptions ro) {
   const auto t_merge = std::chrono::steady_clock::now();
   // Rank 0 keeps its own rows as they are; the others send theirs as shard
   // documents (lossless JSON, docs/formats.md §4.3).
-  const std::vector<std::string> texts = gather_to_rank0(rank == 0 ? std::string() : shard_json(study, part, mine).dump());
+  const std::vector<std::string> texts =
+      gather_to_rank0(rank == 0 ? std::string() : shard_json(study, part, mine).dump());
   if (rank != 0) return std::nullopt;
   try {
     std::vector<ShardPart> parts;

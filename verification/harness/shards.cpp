@@ -79,7 +79,7 @@ ShardSpec parse_shard(const std::string& text) {
   ShardSpec s;
   whole(0, slash, s.index);
   whole(slash + 1, text.size(), s.count);
-  if (s.count < 1 || s.index < 1 || s.index > s.count) throw bad("out of range");
+  if (!s.valid()) throw bad("out of range");
   return s;
 }
 
@@ -142,7 +142,7 @@ ShardPart read_part(const Study& study, const nlohmann::json& j, const std::stri
                              j.at("study").get<std::string>(), j.at("study_digest").get<std::string>(),
                              study.name, digest));
     part.spec = {j.at("shard").get<int>(), j.at("shards").get<int>()};
-    if (part.spec.count < 1 || part.spec.index < 1 || part.spec.index > part.spec.count)
+    if (!part.spec.valid())
       throw fail(fmt::format("shard {}/{}: K/N needs 1 <= K <= N", part.spec.index, part.spec.count));
     part.seconds = j.at("seconds").get<double>();
     part.geometry_seconds = j.value("geometry_seconds", 0.0);
@@ -253,7 +253,6 @@ StudyRun merge_parts(const Study& study, std::vector<ShardPart> parts, const std
 
 StudyRun merge_shards(const Study& study, const std::vector<nlohmann::json>& shards,
                       const std::vector<std::string>& origins, PartAssignment assignment) {
-  if (shards.empty()) throw StudyError("--merge: no shards");
   std::vector<ShardPart> parts;
   for (std::size_t s = 0; s < shards.size(); ++s) parts.push_back(read_part(study, shards[s], origins.at(s)));
   return merge_parts(study, std::move(parts), origins, assignment);

@@ -22,6 +22,7 @@ namespace sphv::harness {
 /// `--shard K/N`: part `index` (1-based) of `count`.
 struct ShardSpec {
   int index = 1, count = 1;
+  bool valid() const { return count >= 1 && index >= 1 && index <= count; }
 };
 /// Parses "K/N" (1 <= K <= N); throws std::invalid_argument naming the problem.
 ShardSpec parse_shard(const std::string& text);
