@@ -5,19 +5,28 @@
 // even MatSetTransposeNullSpace) GMRES + BoomerAMG reported CONVERGED_RTOL
 // while q was off by 1e-2. What works, and what sphv does:
 //   1. b is made consistent: b' = b - y (y.b)/(y.y) with A^T y = 0 (the base
-//      class; y computed here, below, with the same Krylov + AMG);
+//      class; y computed here, below);
 //   2. one unknown k (the largest |a_kk|) is pinned: row k becomes the
 //      identity row and b'_k = 0. The system is then non-singular, and its
 //      solution solves A q = b' on every row (row k is implied by the others
 //      through y, if y_k != 0; the Perron vector of an irreducible M-matrix
 //      is positive);
 //   3. FGMRES (right preconditioning: its residual is the true one) or CG.
+// y comes from an AMG hierarchy of S' (the pinned S) applied transposed
+// (KSPSolveTranspose): S'^T u = -(row k of S)^T has u_k = 0 (sum the
+// equations: the rows of S sum to zero), and so S^T (u + e_k) = 0. M^-1 S'
+// and its transpose S'^T M^-T have the same spectrum, so this solve
+// converges as the main one does. petsc-gmres-gamg uses its own hierarchy;
+// BoomerAMG's transposed cycle breaks down at once (DIVERGED_BREAKDOWN:
+// hypre's SolveT supports few smoothers), so petsc-gmres-hypre builds a
+// GAMG hierarchy of S' for y alone. An AMG hierarchy of S^T itself (0.2.0's
+// way) converged far worse: 1000 FGMRES iterations without reaching 1e-15
+// at N = 10^6 (README, "At scale").
 // Every row is multiplied by the sign of its diagonal first (S = D A,
 // D = diag(sign a_ii)): the projection's Brookshaw rows have a negative
 // diagonal, and AMG wants M-matrix rows (positive diagonal, non-positive
 // off-diagonals). Row scaling changes neither the solution nor, in the
-// 2-norm, the residual. y is computed from S^T z = 0 (z_k = 1 pinned the
-// same way), y = D z.
+// 2-norm, the residual. y = D z with S^T z = 0, z_k = 1.
 //
 // petsc-cg-hypre needs a symmetric A with diagonals of one sign (then -A or
 // A is positive semidefinite and y = 1): it refuses any other matrix, as cg
@@ -34,7 +43,7 @@
 namespace sphv::petsc {
 namespace {
 
-/// Backward error of the left null vector's pinned solve (make_aux_ksp):
+/// Backward error of the left null vector's solve (make_aux_ksp):
 /// its error becomes an inconsistency of b', which the main solve's backward
 /// error then shows (the report never hides it). Until 0.2.0 this was a
 /// relative residual of 1e-14, which BoomerAMG + FGMRES cannot reach at
@@ -112,20 +121,27 @@ class PetscAmg final : public PetscSolver {
 
   Eigen::VectorXd signs() const { return Eigen::Map<const Eigen::VectorXd>(sign_.data(), sign_.size()); }
 
-  /// y from S^T z = e_k (row k of S^T pinned), y = D z (file comment).
+  /// y = D z, S^T z = 0, z_k = 1, by GAMG on S' transposed (file comment).
   Eigen::VectorXd left_null_by_amg(const SparseMatrixR& A, SolverReport& r, int cap) {
-    OwnedMat S_full = make_matrix(local_rows(A, range_, sign_, -1, false));
-    OwnedMat St;
-    SPHV_PETSC(MatTranspose(S_full, MAT_INITIAL_MATRIX, St.out()));
-    const PetscInt k = static_cast<PetscInt>(pin_);
-    SPHV_PETSC(MatZeroRows(St, range_.owns(k) ? 1 : 0, &k, 1.0, nullptr, nullptr));
-    OwnedKsp ksp = make_aux_ksp(St, KSPFGMRES, [this](PC p) { set_amg(p, method_); }, kNullVectorBackwardError,
-                                 /*|e_k| =*/1.0, cap);
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(A.rows());
-    e[pin_] = 1.0;
-    OwnedVec rhs = to_petsc(e, range_);
-    OwnedVec z = to_petsc(Eigen::VectorXd::Zero(A.rows()), range_);
-    SPHV_PETSC(KSPSolve(ksp, rhs, z));
+    const Eigen::Index k = pin_;
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(A.rows());  // -(row k of S)^T
+    for (SparseMatrixR::InnerIterator it(A, k); it; ++it)
+      g[it.col()] = -sign_[static_cast<std::size_t>(k)] * it.value();
+    OwnedPc own;
+    PC pc = nullptr;
+    if (method_ == Method::FgmresGamg) {
+      SPHV_PETSC(KSPGetPC(ksp_, &pc));
+    } else {
+      SPHV_PETSC(PCCreate(PETSC_COMM_WORLD, own.out()));
+      SPHV_PETSC(PCSetType(own, PCGAMG));
+      SPHV_PETSC(PCSetOperators(own, S_, S_));
+      SPHV_PETSC(PCSetUp(own));
+      pc = own;
+    }
+    OwnedKsp ksp = make_aux_ksp(S_, KSPGMRES, pc, kNullVectorBackwardError, g.norm(), cap);
+    OwnedVec rhs = to_petsc(g, range_);
+    OwnedVec u = to_petsc(Eigen::VectorXd::Zero(A.rows()), range_);
+    SPHV_PETSC(KSPSolveTranspose(ksp, rhs, u));
     KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
     SPHV_PETSC(KSPGetConvergedReason(ksp, &reason));
     if (reason < 0) {
@@ -133,12 +149,14 @@ class PetscAmg final : public PetscSolver {
       const std::string why =
           reason == KSP_DIVERGED_ITS
               ? " (it did not reach its backward error " + detail::sci(kNullVectorBackwardError) + " in " +
-                    std::to_string(cap) + " iterations: BoomerAMG converges far worse on A^T than on A)"
+                    std::to_string(cap) + " iterations)"
               : " (AMG needs M-matrix-like rows; the thesis's band rows have zero diagonals)";
-      throw Error(std::string(name_) + ": the left null vector's solve (A^T y = 0, same Krylov + AMG) " +
-                  "failed: PETSc KSP " + r.backend_reason + why);
+      throw Error(std::string(name_) + ": the left null vector's solve (A^T y = 0, GAMG " +
+                  "transposed) failed: PETSc KSP " + r.backend_reason + why);
     }
-    Eigen::VectorXd y = gather(z).cwiseProduct(signs());
+    Eigen::VectorXd z = gather(u);
+    z[k] = 1.0;  // u_k is zero up to round-off
+    Eigen::VectorXd y = z.cwiseProduct(signs());
     if (!y.allFinite()) throw Error(std::string(name_) + ": the left null vector is not finite");
     return y;
   }

@@ -102,16 +102,15 @@ OwnedKsp PetscSolver::make_ksp(Mat op, KSPType type, const std::function<void(PC
   return ksp;
 }
 
-OwnedKsp PetscSolver::make_aux_ksp(Mat op, KSPType type, const std::function<void(PC)>& set_pc,
-                                   double tol, double rhs_norm, int max_iterations) {
+OwnedKsp PetscSolver::make_aux_ksp(Mat op, KSPType type, PC shared, double tol, double rhs_norm,
+                                   int max_iterations) {
   OwnedKsp ksp;
   SPHV_PETSC(KSPCreate(PETSC_COMM_WORLD, ksp.out()));
   SPHV_PETSC(KSPSetOptionsPrefix(ksp, "sphv_aux_"));
-  SPHV_PETSC(KSPSetOperators(ksp, op, op));
+  SPHV_PETSC(KSPSetPC(ksp, shared));
+  SPHV_PETSC(KSPSetOperators(ksp, op, op));  // the PC's own: it is not rebuilt
   SPHV_PETSC(KSPSetType(ksp, type));
-  PC pc = nullptr;
-  SPHV_PETSC(KSPGetPC(ksp, &pc));
-  set_pc(pc);
+  SPHV_PETSC(KSPSetPCSide(ksp, PC_RIGHT));
   SPHV_PETSC(KSPSetTolerances(ksp, 0.0, 0.0, PETSC_DEFAULT, max_iterations));
   SPHV_PETSC(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED));
   auto ctx = std::make_unique<AuxContext>();

@@ -48,13 +48,15 @@ class PetscSolver : public Solver {
   /// options applied (KSPSetFromOptions), set up (the preconditioner is built
   /// here; a failure shows in the first solve's reason).
   OwnedKsp make_ksp(Mat op, KSPType type, const std::function<void(PC)>& set_pc, int max_iterations);
-  /// An auxiliary KSP (the left null vector), options prefix "sphv_aux_" so
-  /// that the user's options (meant for the main KSP) do not apply to it. It
-  /// stops at a normwise backward error, |op x - rhs| <= tol (|op| |x| +
-  /// |rhs|) with |op| = matrix_norm(): a relative residual alone cannot be
-  /// met once |op| |x| is large (round-off floor), and then never stops.
-  OwnedKsp make_aux_ksp(Mat op, KSPType type, const std::function<void(PC)>& set_pc, double tol,
-                        double rhs_norm, int max_iterations);
+  /// An auxiliary KSP (the left null vector) around `shared`, a preconditioner
+  /// already set up for `op` (the main KSP's: it is used, not copied), with
+  /// right preconditioning, so that its residual is the true one. Options
+  /// prefix "sphv_aux_", so that the user's options (meant for the main KSP)
+  /// do not apply to it. It stops at a normwise backward error, |op x - rhs|
+  /// <= tol (|op| |x| + |rhs|) with |op| = matrix_norm(): a relative residual
+  /// alone cannot be met once |op| |x| is large (round-off floor), and then
+  /// never stops. Solve with KSPSolve or KSPSolveTranspose.
+  OwnedKsp make_aux_ksp(Mat op, KSPType type, PC shared, double tol, double rhs_norm, int max_iterations);
 
   /// The backward-error test's numerator for a KSP's reported residual norm
   /// (identity; LSQR replaces it by its |A^T r| estimate).

@@ -70,6 +70,7 @@ class Handle {
 using OwnedMat = Handle<Mat, MatDestroy>;
 using OwnedVec = Handle<Vec, VecDestroy>;
 using OwnedKsp = Handle<KSP, KSPDestroy>;
+using OwnedPc = Handle<PC, PCDestroy>;
 
 struct RowRange {
   PetscInt first = 0, local = 0, global = 0;
