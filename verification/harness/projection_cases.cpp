@@ -21,6 +21,10 @@
 //    v . n = 0 on the walls. Derivatives are symbolic (expr/field.hpp).
 //    Scored: q (both with their fluid means removed), grad q, v (Euclidean
 //    norm of the error vector), div_before, div_after.
+//  - With an iterative solver (cgnr, gmres, petsc-*: !is_direct_solver),
+//    both fields also score q_vs_direct = |q - q_direct|, q_direct the
+//    solution of the same system by spqr (exact least squares): the solver's
+//    own error, apart from the discretisation's (docs/method.md §8).
 // A solve that does not converge scores NaN (and the runner's checks see it).
 // Params: "solver" (default spqr: exact least squares, fast at these sizes),
 // "tolerance" (default kDefaultSolverTolerance; cgnr: kCgnrStudyTolerance),
@@ -51,6 +55,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kDefaultSolver = "spqr";
+/// The reference of q_vs_direct: exact least squares (as the default solver).
+constexpr const char* kDirectSolver = "spqr";
 /// cgnr's tolerance in studies (run() says why).
 constexpr double kCgnrStudyTolerance = 1e-15;
 
@@ -171,6 +177,10 @@ std::vector<ResultRow> run(const CaseSpec& c, const LevelGeometry<D>& g) {
     // The study scores the discretisation, so cgnr solves to 1e-15.
     opt.solver_options.tolerance = kCgnrStudyTolerance;
   }
+  // An iterative solver's q is also scored against a direct solution of the
+  // same system (q_vs_direct below), so the library's own check is not needed.
+  const bool iterative = !is_direct_solver(opt.solver);
+  if (iterative) opt.direct_check = DirectCheck::Never;
   const ProjectionResult<D> r = project(g.disc, std::span<const Vec<D>>(w), opt);
   const bool ok = r.report.converged;
 
@@ -184,6 +194,18 @@ std::vector<ResultRow> run(const CaseSpec& c, const LevelGeometry<D>& g) {
   add("div_before", e);
   for (std::size_t i = 0; i < n; ++i) e[i] = std::abs(r.div_after[i]);
   add("div_after", e);
+  if (iterative) {
+    // docs/method.md §8: a converged iterative status bounds the backward
+    // error, not q's error; this row is that error, against the direct
+    // least-squares solution (both with the fluid mean removed).
+    ProjectionOptions direct = opt;
+    direct.solver = kDirectSolver;
+    direct.solver_options = SolverOptions{};
+    const ProjectionResult<D> d = project(g.disc, std::span<const Vec<D>>(w), direct);
+    const bool both = ok && d.report.converged;
+    for (std::size_t i = 0; i < n; ++i) e[i] = both ? std::abs(r.q[i] - d.q[i]) : kNaN;
+    add("q_vs_direct", e);
+  }
   if (thesis) return rows;
 
   const Hodge& H = hodge(D);
