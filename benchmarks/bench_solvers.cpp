@@ -70,9 +70,10 @@ constexpr double kSolveBudgetSeconds = 3.0;
 ///     at its 5000 sweeps; SPQR needs ~1.9 GB at 10^5; the cg solvers
 ///     refuse at once.
 ///   cholmod, petsc-mumps, the AMG solvers and the Eigen peers: 10^5 (2D),
-///     32768 (3D, where factors fill in faster). No solver runs at 10^6
-///     here: the direct factors would need tens of GB, and AMG's setup
-///     exceeds the budget.
+///     32768 (3D, where factors fill in faster). No solver runs this
+///     family at 10^6: the direct factors would need tens of GB, and AMG
+///     fails on the band rows. The mirrored family below runs the AMG
+///     solvers at 10^6 in 2D (10-15 s each).
 std::int64_t max_size(std::string_view solver, int dim) {
   static const std::map<std::string_view, std::int64_t> k2 = {
       {"cholmod", 99856},          {"petsc-mumps", 99856},       {"petsc-gmres-hypre", 99856},
@@ -238,8 +239,8 @@ void register_dimension(const Config& cfg) {
 /// Largest fluid N per "<boundary>-<solver>" family and dimension: AMG on the
 /// mirror reaches 10^6 in 2D within about 10 s (the target of docs/method.md
 /// §8's table); the direct solvers on either system stop at 10^5 (2D, N^1.5
-/// fill-in) and 46^3 (3D); AMG in 3D at 46^3 here (10^6 in 3D takes minutes:
-/// scripts/solver-table.sh).
+/// fill-in) and 46^3 (3D); AMG in 3D at 46^3 here (10^6 in 3D, 31 s with
+/// GAMG, with --sphv_max_n=1000000 or scripts/solver-table.sh).
 std::int64_t scale_max_size(const std::string& family, int dim) {
   const bool amg = family.find("hypre") != std::string::npos || family.find("gamg") != std::string::npos;
   if (dim == 2) return amg && family.rfind("mirror-", 0) == 0 ? 1000000 : 99856;
