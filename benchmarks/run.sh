@@ -34,7 +34,10 @@
 #          default 2), SPHV_COMMIT (only for a tree exported without .git),
 #          FILTER (a --benchmark_filter regex for every binary),
 #          OUT (output directory, default reports/benchmarks),
-#          SKIP_COMPLEXITY=1, TIMEOUT (seconds per binary, default 900),
+#          SKIP_COMPLEXITY=1, TIMEOUT (seconds per binary, default 3600:
+#          bench_solvers alone takes ~20 min at 3 repetitions, its 3D direct
+#          solves ~50 s each), BINARIES (the binaries to run, default all
+#          four; "" runs only the complexity passes),
 #          CLOCK (summarize.py --clock: auto, real or cpu; default auto)
 set -euo pipefail
 
@@ -46,9 +49,9 @@ min_time="${MIN_TIME:-0.5}"
 thread_counts="${THREADS:-1 2}"
 jobs="${JOBS:-2}"
 filter="${FILTER:-.}"
-timeout_s="${TIMEOUT:-900}"
+timeout_s="${TIMEOUT:-3600}"
 out="${OUT:-$root/reports/benchmarks}"
-binaries=(bench_neighbors bench_operators bench_assembly bench_solvers)
+read -r -a binaries <<< "${BINARIES-bench_neighbors bench_operators bench_assembly bench_solvers}"
 
 die() { echo "run.sh: $*" >&2; exit 1; }
 
@@ -65,7 +68,8 @@ cmake --build "$build" -j "$jobs" --target sphv_benchmarks >/dev/null
 
 if commit="$(git -C "$root" rev-parse HEAD 2>/dev/null)"; then
   dirty=0
-  [[ -z "$(git -C "$root" status --porcelain --untracked-files=no)" ]] || dirty=1
+  # The reports (which this script rewrites) do not count as local changes.
+  [[ -z "$(git -C "$root" status --porcelain --untracked-files=no -- . ':!reports')" ]] || dirty=1
 else
   # An exported tree (git archive HEAD | tar -x), e.g. to measure exactly a
   # commit while others edit the checkout: say which commit it is.
