@@ -126,5 +126,7 @@ for t in $thread_counts; do
     done
   fi
 done
-/usr/bin/python3 "$here/summarize.py" --clock "${CLOCK:-auto}" "$out"
+if compgen -G "$out/bench_*.json" >/dev/null; then  # not after complexity passes alone
+  /usr/bin/python3 "$here/summarize.py" --clock "${CLOCK:-auto}" "$out"
+fi
 echo "run.sh: done in $((SECONDS - start)) s; JSON in $out"
