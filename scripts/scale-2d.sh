@@ -10,7 +10,9 @@
 #
 # Usage:  scripts/scale-2d.sh [BUILD_DIR]          (default build/release)
 # Env:    CELLS (cells per side, default 3163: N = 10 004 569), RANKS
-#         (default "1 2"), SOLVER (default petsc-gmres-gamg), OUT (default a
+#         (default "1"; "1 2" also compares q between 1 and 2 ranks. Every
+#         rank holds the whole matrix, so at 10^7 two ranks need ~21 GB),
+#         SOLVER (default petsc-gmres-gamg), OUT (default a
 #         temporary directory), KEEP=1 to keep the particle and result files,
 #         OMP_NUM_THREADS (threads per rank for the neighbour search and the
 #         assembly; default 1)
@@ -21,7 +23,7 @@ root="$(cd "$here/.." && pwd)"
 build="${1:-$root/build/release}"
 sphv="$build/verification/sphv"
 cells="${CELLS:-3163}"
-ranks="${RANKS:-1 2}"
+ranks="${RANKS:-1}"
 solver="${SOLVER:-petsc-gmres-gamg}"
 out="${OUT:-$(mktemp -d)}"
 die() { echo "scale-2d.sh: $*" >&2; exit 1; }
