@@ -88,14 +88,7 @@ class Parser {
   }
   NodePtr unary_() {
     Nest guard(*this);
-    if (eat('-')) {
-      // Printed back, a negation is "-(...)": a unary, a primary and an inner
-      // unary frame. Counting all three here keeps the printed form of every
-      // accepted expression parseable (the fuzzer's round trip found
-      // "130------...2" accepted and its printed form refused).
-      Nest paren(*this), inner(*this);
-      return unary(Op::Negate, unary_());
-    }
+    if (eat('-')) return unary(Op::Negate, unary_());
     if (eat('+')) return unary_();
     return power();
   }

@@ -48,8 +48,11 @@ void emit(const NodePtr& n, std::string& out) {
       out += "e";
       return;
     case Op::Negate:
+      // "--x" reads back as -(-x): a chain of negations is printed without
+      // parentheses, so that its printed form nests no deeper than the text
+      // it was parsed from (the parser's nesting limit; a fuzzer finding).
       out += '-';
-      emit_wrapped(n->args[0], precedence(*n->args[0]) <= p, out);
+      emit_wrapped(n->args[0], precedence(*n->args[0]) < p, out);
       return;
     case Op::Add:
     case Op::Subtract:
