@@ -49,7 +49,8 @@ class PetscSolver : public Solver {
   /// here; a failure shows in the first solve's reason).
   OwnedKsp make_ksp(Mat op, KSPType type, const std::function<void(PC)>& set_pc, int max_iterations);
   /// An auxiliary KSP (the left null vector) around `shared`, a preconditioner
-  /// already set up for `op` (the main KSP's: it is used, not copied), with
+  /// already set up for `op` (used, not copied: the main KSP's own for GAMG, a
+  /// GAMG hierarchy built for it under BoomerAMG), with
   /// right preconditioning, so that its residual is the true one. Options
   /// prefix "sphv_aux_", so that the user's options (meant for the main KSP)
   /// do not apply to it. It stops at a normwise backward error, |op x - rhs|
