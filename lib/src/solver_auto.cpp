@@ -7,6 +7,14 @@
 // rows allow it, direct otherwise, and a direct fallback whenever the first
 // choice does not converge, so that `auto` never returns an unconverged
 // status that another solver could have avoided.
+//
+// Which AMG: on symmetric rows petsc-cg-hypre (y = 1, nothing to solve for
+// it; 7 iterations). On the others petsc-gmres-gamg: both GMRES solvers need
+// the left null vector y from a transposed AMG solve, and BoomerAMG has no
+// usable transposed cycle, so petsc-gmres-hypre builds a second (GAMG)
+// hierarchy for y alone. At 2D N = 10^6 (mirror, Brookshaw rows) -gamg took
+// 10.3 s and -hypre 14.6 s; -gamg was the faster at every N measured
+// (README, "At 10^6 and 10^7 particles"; docs/method.md §8.5).
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -148,7 +156,7 @@ SolverChoice choose_solver(const SparseMatrixR& A, const AutoPolicy& policy) {
   }
   const RowStructure rows = inspect_rows(A);
   if (rows.m_matrix_like() && petsc_available()) {
-    c.candidates = {rows.symmetric ? "petsc-cg-hypre" : "petsc-gmres-hypre", direct};
+    c.candidates = {rows.symmetric ? "petsc-cg-hypre" : "petsc-gmres-gamg", direct};
     c.reason = "N = " + count(n) + " and every row is M-matrix-like (positive diagonal after a " +
                "sign flip, non-positive off-diagonals" + (rows.symmetric ? ", symmetric" : "") +
                "): algebraic multigrid, " + direct + " if it fails";

@@ -259,7 +259,7 @@ TEST(AutoSolver, ChoosesByTheSizeAndTheRowsAndSaysWhy) {
   const Branch branches[] = {
       {"thesis/difference", AutoPolicy{}, "cholmod", "direct factorisation"},
       {"periodic-jittered/brookshaw", AutoPolicy{}, "cholmod", "direct factorisation"},
-      {"periodic-jittered/brookshaw", small_limit, petsc ? "petsc-gmres-hypre" : "cholmod",
+      {"periodic-jittered/brookshaw", small_limit, petsc ? "petsc-gmres-gamg" : "cholmod",
        petsc ? "M-matrix-like" : "without PETSc"},
       {"periodic/brookshaw", small_limit, petsc ? "petsc-cg-hypre" : "cholmod",
        petsc ? "symmetric" : "without PETSc"},

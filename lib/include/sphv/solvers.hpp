@@ -273,7 +273,7 @@ struct SolverChoice {
 /// The selector behind `auto`:
 ///   N <= direct_unknowns                  -> a direct solver;
 ///   M-matrix-like rows and PETSc available -> AMG (petsc-cg-hypre if A is
-///                                           symmetric, else petsc-gmres-hypre),
+///                                           symmetric, else petsc-gmres-gamg),
 ///                                           falling back to a direct solver;
 ///   otherwise                             -> a direct solver.
 /// The direct solver is cholmod for N <= direct_unknowns on one rank,

@@ -119,7 +119,7 @@ TEST(PetscSolvers, AutoFallsBackToADirectSolverWhenAmgFails) {
   const SolverReport& r = solver->report();
   EXPECT_TRUE(r.converged) << r.message;
   EXPECT_EQ(r.solver, "petsc-mumps");
-  EXPECT_NE(r.selection.find("petsc-gmres-hypre did not converge"), std::string::npos) << r.selection;
+  EXPECT_NE(r.selection.find("petsc-gmres-gamg did not converge"), std::string::npos) << r.selection;
   EXPECT_LE(relative_error(q, s), kAgreement);
 }
 

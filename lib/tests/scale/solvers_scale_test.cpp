@@ -165,7 +165,7 @@ INSTANTIATE_TEST_SUITE_P(Registry, SolversAt1e5, ::testing::ValuesIn(registered(
 /// a direct solver on the band rows (AMG would fail there).
 TEST(SolversAt1e5Auto, ChoosesAmgOnAnMMatrixAndDirectOnTheBand) {
   if (!petsc_available()) GTEST_SKIP() << "built without PETSc";
-  for (const auto& [kind, expected] : {std::pair{Kind::Fluid, "petsc-gmres-hypre"}, std::pair{Kind::Band, "petsc-mumps"}}) {
+  for (const auto& [kind, expected] : {std::pair{Kind::Fluid, "petsc-gmres-gamg"}, std::pair{Kind::Band, "petsc-mumps"}}) {
     const Big& sys = system(100000, kind);
     auto solver = make_solver("auto");
     solver->compute(sys.A);
