@@ -30,11 +30,11 @@
 // matrix L_i^-1 or the d(d+1)/2 x d^2 system for B_i has a condition number
 // above kMomentConditionLimit: too few neighbours, or neighbours on a line.
 #include <Eigen/LU>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <string_view>
 
 #include "sphv/formulas/pair.hpp"
+#include "sphv/formulas/small_svd.hpp"
 
 namespace sphv {
 
@@ -51,16 +51,15 @@ inline constexpr double kMomentConditionLimit = 1e8;
 namespace sphv::formula {
 
 namespace detail {
-/// Whether a matrix with singular values sv (sorted, largest first), summed
-/// from terms of total size `terms`, has a condition number within the
+/// Whether a matrix with largest and smallest singular values smax and smin,
+/// summed from terms of total size `terms`, has a condition number within the
 /// limit. The larger of sv[0] and `terms` measures it: where the terms
 /// cancel (two neighbours make the corrected gradient interpolate, so every
 /// bracket and the whole fm-exact moment matrix vanish) what is left is
 /// rounding, however well-conditioned it looks on its own.
-template <class Values>
-bool well_conditioned(const Values& sv, double terms) {
-  const double smax = std::max(sv[0], terms), smin = sv[sv.size() - 1];
-  return smax > 0.0 && smin * kMomentConditionLimit >= smax;
+inline bool well_conditioned(double largest, double smallest, double terms) {
+  const double smax = std::max(largest, terms);
+  return smax > 0.0 && smallest * kMomentConditionLimit >= smax;
 }
 }  // namespace detail
 
@@ -103,8 +102,8 @@ struct FatehiManzariFamily {
   }
 
   static void setup_finish(Setup& st, const auto& /*row*/) {
-    const Eigen::JacobiSVD<Mat<D>> msvd(st.M);
-    if (!detail::well_conditioned(msvd.singularValues(), st.M_terms)) return;  // B, u stay NaN
+    const auto msvd = small_svd(st.M);
+    if (!detail::well_conditioned(msvd.largest(), msvd.smallest(), st.M_terms)) return;  // B, u stay NaN
     const Mat<D> L = st.M.inverse();
     Moments A = 2.0 * st.P;  // column k: the matrix B_i meets for quadratic k
     if constexpr (kGradientInMoments) A -= 2.0 * st.Q * (L * st.s);
@@ -113,11 +112,9 @@ struct FatehiManzariFamily {
     for (int c = 0; c < D; ++c)
       for (int d = c; d < D; ++d, ++k) target[k] = c == d ? 2.0 : 0.0;
     // Minimum-norm vec(B) with A^T vec(B) = target, by the SVD of A.
-    const Eigen::JacobiSVD<Moments> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    const auto& sv = svd.singularValues();
-    if (!detail::well_conditioned(sv, 2.0 * st.P.norm())) return;
-    const Eigen::Matrix<double, K, 1> z = (svd.matrixV().transpose() * target).cwiseQuotient(sv);
-    const Eigen::Matrix<double, D * D, 1> b = svd.matrixU().leftCols(K) * z;
+    const auto svd = small_svd(A);
+    if (!detail::well_conditioned(svd.largest(), svd.smallest(), 2.0 * st.P.norm())) return;
+    const Eigen::Matrix<double, D * D, 1> b = svd.min_norm_transposed_solve(target);
     st.B = Eigen::Map<const Mat<D>>(b.data());
     const Vec<D> t = 2.0 * st.Q.transpose() * b;
     st.u = L.transpose() * t;
