@@ -5,7 +5,7 @@
 set -euo pipefail
 
 packages=(
-  cmake g++ make git
+  cmake g++ make git time
   libeigen3-dev libsuitesparse-dev
   libgtest-dev googletest libbenchmark-dev libbenchmark-tools
   libcli11-dev nlohmann-json3-dev libfmt-dev libginac-dev libnanoflann-dev

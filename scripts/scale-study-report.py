@@ -1,0 +1,131 @@
+#!/usr/bin/python3
+"""The scale study's tables (scripts/scale-study.sh): reads OUT/runs/ and
+writes OUT/scale.json and OUT/scale.md, each to a temporary file renamed
+into place. Usage: scale-study-report.py OUT LIMIT_SECONDS"""
+import json
+import os
+import re
+import sys
+
+FORMAT = 1
+
+
+def read(path):
+    try:
+        with open(path) as f:
+            return f.read()
+    except OSError:
+        return None
+
+
+def wall_seconds(text):
+    m = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", text or "")
+    if not m:
+        return None
+    parts = [float(p) for p in m.group(1).split(":")]
+    s = 0.0
+    for p in parts:
+        s = s * 60.0 + p
+    return s
+
+
+def peak_rss_mb(text):
+    m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", text or "")
+    return int(m.group(1)) / 1024.0 if m else None
+
+
+def status_of(rc):
+    if rc == 0:
+        return "converged"
+    if rc == 3:
+        return "not-converged"
+    if rc in (124, 137):
+        return "timeout"
+    return f"error (exit {rc})"
+
+
+def last_error(log):
+    lines = [l for l in (log or "").splitlines() if "error" in l.lower()]
+    return lines[-1].strip() if lines else ""
+
+
+def row(runs, stem, limit):
+    dim, n, solver = read(os.path.join(runs, stem + ".case")).split()
+    rc = int(read(os.path.join(runs, stem + ".rc")).strip())
+    time_text = read(os.path.join(runs, stem + ".time"))
+    r = {"dim": int(dim), "n": int(n), "solver": solver, "status": status_of(rc), "exit": rc,
+         "wall_s": wall_seconds(time_text), "peak_rss_mb": peak_rss_mb(time_text)}
+    if r["status"] == "timeout":
+        r["wall_s"] = float(limit)
+    rep = read(os.path.join(runs, stem + ".json"))
+    if rep is not None:
+        rep = json.loads(rep)
+        dc = rep.get("direct_check", {})
+        r.update({"ran": rep.get("solver"), "selection": rep.get("selection", ""),
+                  "iterations": rep.get("iterations"), "backward_error": rep.get("measured"),
+                  "assembly_s": rep.get("assembly_seconds"), "setup_s": rep.get("setup_seconds"),
+                  "solve_s": rep.get("solve_seconds"),
+                  "q_vs_direct": dc.get("max_relative") if dc.get("done") else None,
+                  "direct_reference": dc.get("reference") if dc.get("done") else None})
+    else:
+        r["message"] = last_error(read(os.path.join(runs, stem + ".log")))
+    return r
+
+
+def fmt(x, spec):
+    return "" if x is None else format(x, spec)
+
+
+def markdown(rows, limit):
+    out = [f"# The scale study (scripts/scale-study.sh; limit {limit} s per run)", "",
+           "Mirrored boundary, Brookshaw rows, jitter 0.1, h = 2 dx, Wendland C2. A solver runs at a "
+           "size only if it converged within the limit at the size before.", "",
+           "| dim | N | solver | status | wall s | assembly s | setup s | solve s | iterations "
+           "| backward error | max rel. q - q_direct | peak RSS MB |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        status = r["status"] + (f": {r['message']}" if r.get("message") else "")
+        solver = r["solver"] + (f" (ran {r['ran']})" if r.get("ran") and r["ran"] != r["solver"] else "")
+        out.append(f"| {r['dim']}D | {r['n']} | {solver} | {status.replace('|', chr(92) + '|')} | {fmt(r['wall_s'], '.2f')} "
+                   f"| {fmt(r.get('assembly_s'), '.2f')} | {fmt(r.get('setup_s'), '.2f')} "
+                   f"| {fmt(r.get('solve_s'), '.2f')} | {fmt(r.get('iterations'), 'd')} "
+                   f"| {fmt(r.get('backward_error'), '.1e')} | {fmt(r.get('q_vs_direct'), '.1e')} "
+                   f"| {fmt(r['peak_rss_mb'], '.0f')} |")
+    out += ["", "Largest N each solver reached (converged within the limit):", "",
+            "| solver | 2D | 3D |", "|---|---|---|"]
+    for s in dict.fromkeys(r["solver"] for r in rows):
+        best = {}
+        for d in (2, 3):
+            ok = [r["n"] for r in rows if r["solver"] == s and r["dim"] == d and r["status"] == "converged"]
+            tried = any(r["solver"] == s and r["dim"] == d for r in rows)
+            best[d] = str(max(ok)) if ok else ("none" if tried else "")
+        out.append(f"| {s} | {best[2]} | {best[3]} |")
+    return "\n".join(out) + "\n"
+
+
+def write_atomically(path, text):
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    out, limit = sys.argv[1], int(sys.argv[2])
+    runs = os.path.join(out, "runs")
+    stems = sorted(f[:-5] for f in os.listdir(runs) if f.endswith(".case"))
+    rows = [row(runs, s, limit) for s in stems]
+    # Runs in the order they ran: dimension, size, then the solvers' order.
+    mtime = {s: os.path.getmtime(os.path.join(runs, s + ".case")) for s in stems}
+    rows = [r for _, r in sorted(zip((mtime[s] for s in stems), rows), key=lambda t: t[0])]
+    rows.sort(key=lambda r: (r["dim"], r["n"]))
+    write_atomically(os.path.join(out, "scale.json"),
+                     json.dumps({"format": FORMAT, "limit_s": limit, "rows": rows}, indent=2) + "\n")
+    write_atomically(os.path.join(out, "scale.md"), markdown(rows, limit))
+    print(markdown(rows, limit), end="")
+
+
+if __name__ == "__main__":
+    main()

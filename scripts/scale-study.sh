@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# The scale study (docs/method.md §8.5; README, "The scale study"): the
+# projection of N fluid particles on [0,1]^d (jitter 0.1, h = 2 dx, Wendland
+# C2, Brookshaw rows, mirrored boundary) with every solver, N from 10^4 to
+# 10^6 in 2D and 3D. A solver is tried at a size only if it converged within
+# LIMIT seconds at the size before, so each one runs up to the largest N it
+# reaches. Every run records its times, iterations, peak memory, backward
+# error and, for an iterative solver where a direct solve is affordable
+# (N <= 2e5), |q - q_direct| (sphv project --direct-check auto).
+#
+# ctest runs it as `scale.study` (label slow: hours, most of them spent in
+# the solvers that time out at 10^5 and 10^6) and at toy sizes as
+# `scale.study_smoke` (quick).
+#
+# Usage:  scripts/scale-study.sh [BUILD_DIR]      (default build/release)
+# Env:    SIZES_2D, SIZES_3D (target N, default "10000 100000 1000000"; each
+#         becomes the nearest whole lattice, e.g. 316^2 = 99 856; "none" for
+#         none), SOLVERS (default every registered one, `sphv list solvers`),
+#         LIMIT (seconds per run, default 600), OUT (default
+#         BUILD_DIR/scale-study), OMP_NUM_THREADS (default 1)
+# Writes: OUT/scale.json (format: docs/formats.md, "Scale study") and
+#         OUT/scale.md, each written to a temporary file and renamed; the
+#         per-run reports and logs under OUT/runs/.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+build="${1:-$here/../build/release}"
+sphv="$build/verification/sphv"
+die() { echo "scale-study.sh: $*" >&2; exit 1; }
+[[ -x "$sphv" ]] || die "$sphv not found (cmake --build $build)"
+[[ -x /usr/bin/time ]] || die "/usr/bin/time not found (Debian package 'time'; scripts/install-deps.sh installs it)"
+sizes2="${SIZES_2D:-10000 100000 1000000}"
+sizes3="${SIZES_3D:-10000 100000 1000000}"
+[[ "$sizes2" == none ]] && sizes2=""
+[[ "$sizes3" == none ]] && sizes3=""
+limit="${LIMIT:-600}"
+[[ "$limit" =~ ^[1-9][0-9]*$ ]] || die "LIMIT must be a positive whole number of seconds, got '$limit'"
+solvers="${SOLVERS:-$("$sphv" list solvers | awk '{print $1}')}"
+known="$("$sphv" list solvers | awk '{print $1}')"
+for s in $solvers; do
+  grep -qx -- "$s" <<< "$known" || die "unknown solver '$s' (sphv list solvers)"
+done
+out="${OUT:-$build/scale-study}"
+export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}"
+mkdir -p "$out/runs"
+rm -f "$out"/runs/*
+
+# cells N D: the lattice side whose d-th power is nearest N.
+cells() { /usr/bin/python3 -c "import sys; n, d = int(sys.argv[1]), int(sys.argv[2]); print(max(2, round(n ** (1.0 / d))))" "$1" "$2"; }
+
+study() {  # study D SIZES
+  local d="$1" sizes="$2" alive="$solvers" n c dx h box velocity tag s rc
+  if [[ "$d" == 2 ]]; then box="0,0,1,1"; velocity="sin(3*x)*y;cos(2*y)+x*x"
+  else box="0,0,0,1,1,1"; velocity="sin(3*x)*y*z;cos(2*y)+x*x;x*y-z*z"; fi
+  for n in $sizes; do
+    [[ "$n" =~ ^[1-9][0-9]*$ ]] || die "sizes must be positive integers, got '$n'"
+    [[ -n "$alive" ]] || break
+    c="$(cells "$n" "$d")"
+    dx="$(/usr/bin/python3 -c "print(repr(1.0 / $c))")"
+    h="$(/usr/bin/python3 -c "print(repr(2.0 / $c))")"
+    tag="${d}d-$((c ** d))"
+    "$sphv" layout --dx "$dx" --jitter 0.1 --band "$h" --box "$box" --kernel wendland-c2 --h "$h" \
+      --out "$out/runs/P-$tag.csv" > /dev/null || die "sphv layout failed for ${d}D N ~ $n"
+    local next=""
+    for s in $alive; do
+      echo "scale-study.sh: ${d}D, $((c ** d)) fluid particles, $s (limit $limit s)" >&2
+      rc=0
+      timeout --kill-after=30 "$limit" /usr/bin/time -v -o "$out/runs/$tag-$s.time" "$sphv" project \
+        --particles "$out/runs/P-$tag.csv" --kernel wendland-c2 --h "$h" --laplacian brookshaw \
+        --velocity "$velocity" --boundary mirror --box "$box" --solver "$s" --direct-check auto \
+        --out "$out/runs/R-$tag-$s.csv" --report "$out/runs/$tag-$s.json" \
+        > "$out/runs/$tag-$s.log" 2>&1 || rc=$?
+      echo "$rc" > "$out/runs/$tag-$s.rc"
+      echo "$d $((c ** d)) $s" > "$out/runs/$tag-$s.case"
+      rm -f "$out/runs/R-$tag-$s.csv"
+      [[ "$rc" == 0 ]] && next="$next $s"
+    done
+    alive="$next"
+    rm -f "$out/runs/P-$tag.csv"
+  done
+}
+
+study 2 "$sizes2"
+study 3 "$sizes3"
+/usr/bin/python3 "$here/scale-study-report.py" "$out" "$limit"
