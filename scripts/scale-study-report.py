@@ -66,6 +66,7 @@ def row(runs, stem, limit):
                   "assembly_s": rep.get("assembly_seconds"), "setup_s": rep.get("setup_seconds"),
                   "solve_s": rep.get("solve_seconds"),
                   "q_vs_direct": dc.get("max_relative") if dc.get("done") else None,
+                  "direct_check_s": dc.get("seconds") if dc.get("done") else None,
                   "direct_reference": dc.get("reference") if dc.get("done") else None})
     else:
         r["message"] = last_error(read(os.path.join(runs, stem + ".log")))
@@ -79,10 +80,11 @@ def fmt(x, spec):
 def markdown(rows, limit):
     out = [f"# The scale study (scripts/scale-study.sh; limit {limit} s per run)", "",
            "Mirrored boundary, Brookshaw rows, jitter 0.1, h = 2 dx, Wendland C2. A solver runs at a "
-           "size only if it converged within the limit at the size before.", "",
+           "size only if it converged within the limit at the size before. Wall time is the whole "
+           "process: start-up, reading the particles, the solve, the direct check and writing.", "",
            "| dim | N | solver | status | wall s | assembly s | setup s | solve s | iterations "
-           "| backward error | max rel. q - q_direct | peak RSS MB |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+           "| backward error | max rel. q - q_direct | direct check s | peak RSS MB |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         status = r["status"] + (f": {r['message']}" if r.get("message") else "")
         solver = r["solver"] + (f" (ran {r['ran']})" if r.get("ran") and r["ran"] != r["solver"] else "")
@@ -90,7 +92,7 @@ def markdown(rows, limit):
                    f"| {fmt(r.get('assembly_s'), '.2f')} | {fmt(r.get('setup_s'), '.2f')} "
                    f"| {fmt(r.get('solve_s'), '.2f')} | {fmt(r.get('iterations'), 'd')} "
                    f"| {fmt(r.get('backward_error'), '.1e')} | {fmt(r.get('q_vs_direct'), '.1e')} "
-                   f"| {fmt(r['peak_rss_mb'], '.0f')} |")
+                   f"| {fmt(r.get('direct_check_s'), '.2f')} | {fmt(r['peak_rss_mb'], '.0f')} |")
     out += ["", "Largest N each solver reached (converged within the limit):", "",
             "| solver | 2D | 3D |", "|---|---|---|"]
     for s in dict.fromkeys(r["solver"] for r in rows):
