@@ -125,8 +125,9 @@ def main():
     rows.sort(key=lambda r: (r["dim"], r["n"]))
     write_atomically(os.path.join(out, "scale.json"),
                      json.dumps({"format": FORMAT, "limit_s": limit, "rows": rows}, indent=2) + "\n")
-    write_atomically(os.path.join(out, "scale.md"), markdown(rows, limit))
-    print(markdown(rows, limit), end="")
+    table = markdown(rows, limit)
+    write_atomically(os.path.join(out, "scale.md"), table)
+    print(table, end="")
 
 
 if __name__ == "__main__":

@@ -51,9 +51,9 @@ inline constexpr double kMomentConditionLimit = 1e8;
 namespace sphv::formula {
 
 namespace detail {
-/// Whether a matrix with largest and smallest singular values smax and smin,
+/// Whether a matrix with singular values `largest` ... `smallest`,
 /// summed from terms of total size `terms`, has a condition number within the
-/// limit. The larger of sv[0] and `terms` measures it: where the terms
+/// limit. The larger of `largest` and `terms` measures it: where the terms
 /// cancel (two neighbours make the corrected gradient interpolate, so every
 /// bracket and the whole fm-exact moment matrix vanish) what is left is
 /// rounding, however well-conditioned it looks on its own.

@@ -11,7 +11,6 @@
 // does, which sphv used until 0.2 and which took 61 % of fatehi-manzari's
 // time at these sizes (its generic two-sided sweeps and QR preconditioner).
 #include <Eigen/Core>
-#include <algorithm>
 #include <cmath>
 #include <limits>
 
