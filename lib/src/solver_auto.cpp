@@ -1,12 +1,23 @@
 // auto: a solver chosen from the matrix (solvers.hpp, docs/method.md §8).
 // Direct factorisations are exact and fast while N is small; AMG is what
-// scales, but only on rows that look like an M-matrix (the thesis's band
-// rows, a third with a zero diagonal, make BoomerAMG return NaN at setup and
-// GAMG break down); the unpreconditioned and ILUT Krylov solvers stall on
-// these matrices at the sizes users run. So: direct when small, AMG when the
-// rows allow it, direct otherwise, and a direct fallback whenever the first
-// choice does not converge, so that `auto` never returns an unconverged
-// status that another solver could have avoided.
+// scales, but only on rows whose diagonal dominates the couplings of its own
+// sign (the thesis's band rows, a third with a zero diagonal and others with
+// a diagonal 1e-3 of their same-sign couplings, make BoomerAMG return NaN at
+// setup and GAMG break down); the unpreconditioned and ILUT Krylov solvers
+// stall on these matrices at the sizes users run. So: direct when small, AMG
+// when the rows allow it, direct otherwise, and a direct fallback whenever
+// the first choice does not converge, so that `auto` never returns an
+// unconverged status that another solver could have avoided.
+//
+// Which rows allow AMG (RowStructure::amg_suitable): every diagonal larger
+// than the sum of its row's off-diagonals of the same sign. Strict M-matrix
+// rows were 0.2's rule; it kept AMG off the mirrored boundary, whose linear
+// MLS weights give 1-12 % of the rows small positive couplings. Measured
+// (docs/method.md §8.5): GAMG and BoomerAMG converge on every test and
+// mirror system where the largest ratio is at most 0.54 (periodic difference
+// rows 0.45, mirror Brookshaw 2D/3D 1e-3/3e-3, 0.02 at 0.3 jitter, mirror
+// difference 0.12/0.54) and fail on every band system, where it is 2e3 or
+// more. The threshold 1 sits in that gap; the fallback covers the rest.
 //
 // Which AMG: on symmetric rows petsc-cg-hypre (y = 1, nothing to solve for
 // it; 7 iterations). On the others petsc-gmres-gamg: both GMRES solvers need
@@ -95,7 +106,11 @@ class AutoSolver final : public Solver {
   /// Sets up the next candidate that accepts A; false when none is left.
   bool start_next(const SparseMatrixR& A) {
     while (next_ < choice_.candidates.size()) {
-      delegate_ = make_solver(choice_.candidates[next_++], options());
+      const std::string& name = choice_.candidates[next_++];
+      SolverOptions o = options();
+      // Every candidate but the last (the direct fallback) is AMG.
+      if (name != choice_.candidates.back() && o.max_iterations <= 0) o.max_iterations = kAutoAmgIterations;
+      delegate_ = make_solver(name, o);
       delegate_->compute(A);
       if (delegate_->info() == SolverStatus::Success) return true;
       attempts_ += (attempts_.empty() ? "" : "; ") + std::string(delegate_->name()) +
@@ -134,11 +149,17 @@ RowStructure inspect_rows(const SparseMatrixR& A) {
       ++s.zero_diagonal;
       continue;
     }
+    double same_sign = 0.0;
+    bool mixed = false;
     for (SparseMatrixR::InnerIterator it(A, i); it; ++it)
       if (it.col() != i && it.value() * diag > kSignSlack * diag * diag) {
-        ++s.mixed_sign;
-        break;
+        mixed = true;
+        same_sign += std::abs(it.value());
       }
+    const double ratio = same_sign / std::abs(diag);
+    s.mixed_sign += mixed ? 1 : 0;
+    s.outweighed += ratio >= 1.0 ? 1 : 0;
+    s.same_sign_ratio = std::max(s.same_sign_ratio, ratio);
   }
   s.symmetric = relative_asymmetry(A) <= kSymmetryTolerance;
   return s;
@@ -155,20 +176,26 @@ SolverChoice choose_solver(const SparseMatrixR& A, const AutoPolicy& policy) {
     return c;
   }
   const RowStructure rows = inspect_rows(A);
-  if (rows.m_matrix_like() && petsc_available()) {
+  const std::string what =
+      rows.m_matrix_like()
+          ? "every row is M-matrix-like (positive diagonal after a sign flip, non-positive off-diagonals" +
+                std::string(rows.symmetric ? ", symmetric)" : ")")
+          : "no diagonal is zero and none is outweighed by its row's off-diagonals of the same sign (" +
+                count(rows.mixed_sign) + " rows have some; their sum is at most " +
+                detail::sci(rows.same_sign_ratio) + " of the diagonal" +
+                (rows.symmetric ? "; symmetric)" : ")");
+  if (rows.amg_suitable() && petsc_available()) {
     c.candidates = {rows.symmetric ? "petsc-cg-hypre" : "petsc-gmres-gamg", direct};
-    c.reason = "N = " + count(n) + " and every row is M-matrix-like (positive diagonal after a " +
-               "sign flip, non-positive off-diagonals" + (rows.symmetric ? ", symmetric" : "") +
-               "): algebraic multigrid, " + direct + " if it fails";
+    c.reason = "N = " + count(n) + " and " + what + ": algebraic multigrid, " + direct + " if it fails";
     return c;
   }
   c.candidates = {direct};
-  if (rows.m_matrix_like()) {
-    c.reason = "N = " + count(n) + ", M-matrix-like rows, but sphv is built without PETSc (no AMG)";
+  if (rows.amg_suitable()) {
+    c.reason = "N = " + count(n) + " and " + what + ", but sphv is built without PETSc (no AMG)";
   } else {
     c.reason = "N = " + count(n) + ": " + count(rows.zero_diagonal) + " rows with a zero diagonal and " +
-               count(rows.mixed_sign) + " with off-diagonals of the diagonal's sign (not an " +
-               "M-matrix: AMG fails on such rows, docs/method.md §8)";
+               count(rows.outweighed) + " whose off-diagonals of the diagonal's sign outweigh it (largest " +
+               "ratio " + detail::sci(rows.same_sign_ratio) + "; AMG fails on such rows, docs/method.md §8)";
   }
   return c;
 }

@@ -30,6 +30,9 @@ struct Case {
   LaplacianFormula laplacian;
   BoundaryTreatment boundary;
   std::vector<std::string> must_converge;
+  /// What `auto` must run once N counts as large (solver_auto.cpp): AMG where
+  /// every diagonal outweighs its row's same-sign couplings, else petsc-mumps.
+  bool auto_runs_amg;
 };
 
 bool have(const std::string& solver) {
@@ -97,6 +100,17 @@ void run_case(const Case& c) {
     EXPECT_LE((max_relative<D, Vec<D>>(r.grad_q, ref.grad_q)), kAgreement) << c.name << " " << s << " grad q";
     EXPECT_LE((max_relative<D, Vec<D>>(r.v, ref.v)), kAgreement) << c.name << " " << s << " v";
   }
+  // auto as it behaves at N > 20 000: the mirror's MLS weights give some rows
+  // small positive couplings (not an M-matrix), and AMG is still its choice.
+  AutoPolicy large;
+  large.direct_unknowns = 10;
+  auto solver = make_auto_solver(large);
+  const auto a = project(sys.discretization(), std::span<const Vec<D>>(w), po, *solver);
+  EXPECT_TRUE(a.report.converged) << c.name << " auto: " << a.report.selection;
+  const bool amg = a.report.solver == "petsc-gmres-gamg" || a.report.solver == "petsc-cg-hypre";
+  EXPECT_EQ(amg, c.auto_runs_amg) << c.name << " auto: " << a.report.selection;
+  EXPECT_EQ(a.report.selection.find("did not converge"), std::string::npos) << c.name << ": " << a.report.selection;
+  EXPECT_LE((max_relative<D, double>(a.q, ref.q)), kAgreement) << c.name << " auto q";
 }
 
 using B = BoundaryTreatment;
@@ -116,20 +130,23 @@ TEST_P(MirrorSolvers, AgreeWithADirectSolve) {
 // N <= 2e4 each (2D: 60^2 fluid; 3D: 12^3), h = 2 dx, Wendland C2. Symmetric
 // rows (cg): the mirror on a lattice only (one volume; mirror_boundary_test.cpp).
 // AMG converges on every mirrored system here, the difference Laplacian's at
-// jitter 0.1 too (docs/method.md §8.3 saw it break down at 0.3); on the band
-// rows it stops at DIVERGED_ITS (§8.1), which the status reports.
+// jitter 0.1 too (docs/method.md §8.3 saw it break down at 0.3, where some
+// diagonals are 1e-4 of their rows' same-sign couplings, and auto therefore
+// factorises); on the band rows it stops at DIVERGED_ITS (§8.1), which the
+// status reports.
 INSTANTIATE_TEST_SUITE_P(
     Cases, MirrorSolvers,
     ::testing::Values(
-        Case{"mirror_brookshaw_lattice_2d", 2, 60, 0.0, L::Brookshaw, B::Mirror, kAll},
-        Case{"mirror_brookshaw_jitter_2d", 2, 60, 0.1, L::Brookshaw, B::Mirror, kAmgAndDirect},
-        Case{"mirror_difference_lattice_2d", 2, 60, 0.0, L::Difference, B::Mirror, kAll},
-        Case{"mirror_difference_jitter_2d", 2, 60, 0.1, L::Difference, B::Mirror, kAmgAndDirect},
-        Case{"band_brookshaw_jitter_2d", 2, 60, 0.1, L::Brookshaw, B::Band, {"petsc-mumps"}},
-        Case{"mirror_brookshaw_lattice_3d", 3, 12, 0.0, L::Brookshaw, B::Mirror, kAll},
-        Case{"mirror_brookshaw_jitter_3d", 3, 12, 0.1, L::Brookshaw, B::Mirror, kAmgAndDirect},
-        Case{"mirror_difference_jitter_3d", 3, 12, 0.1, L::Difference, B::Mirror, kAmgAndDirect},
-        Case{"band_brookshaw_jitter_3d", 3, 12, 0.1, L::Brookshaw, B::Band, {"petsc-mumps"}}),
+        Case{"mirror_brookshaw_lattice_2d", 2, 60, 0.0, L::Brookshaw, B::Mirror, kAll, true},
+        Case{"mirror_brookshaw_jitter_2d", 2, 60, 0.1, L::Brookshaw, B::Mirror, kAmgAndDirect, true},
+        Case{"mirror_difference_lattice_2d", 2, 60, 0.0, L::Difference, B::Mirror, kAll, true},
+        Case{"mirror_difference_jitter_2d", 2, 60, 0.1, L::Difference, B::Mirror, kAmgAndDirect, true},
+        Case{"mirror_difference_jitter03_2d", 2, 60, 0.3, L::Difference, B::Mirror, {"petsc-mumps"}, false},
+        Case{"band_brookshaw_jitter_2d", 2, 60, 0.1, L::Brookshaw, B::Band, {"petsc-mumps"}, false},
+        Case{"mirror_brookshaw_lattice_3d", 3, 12, 0.0, L::Brookshaw, B::Mirror, kAll, true},
+        Case{"mirror_brookshaw_jitter_3d", 3, 12, 0.1, L::Brookshaw, B::Mirror, kAmgAndDirect, true},
+        Case{"mirror_difference_jitter_3d", 3, 12, 0.1, L::Difference, B::Mirror, kAmgAndDirect, true},
+        Case{"band_brookshaw_jitter_3d", 3, 12, 0.1, L::Brookshaw, B::Band, {"petsc-mumps"}, false}),
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

@@ -79,11 +79,16 @@ const std::map<std::string, Expectation>& expectations() {
     t["bicgstab"] = {kDefaultSolverTolerance, kMMatrix, {}, {}};
     t["gmres"] = {kDefaultSolverTolerance, kMMatrix, {}, {}};
     t["cg"] = {kDefaultSolverTolerance, kSymmetric, minus(minus(all_systems(), kSymmetric), kMixedSigns), {}};
-    // AMG converges on the M-matrices and fails (never success) on the band rows.
-    t["petsc-gmres-hypre"] = {kDefaultSolverTolerance, kMMatrix, {}, kBand};
-    t["petsc-gmres-gamg"] = {kDefaultSolverTolerance, kMMatrix, {}, kBand};
-    t["petsc-cg-hypre"] = {kDefaultSolverTolerance, kSymmetric,
-                           minus(minus(all_systems(), kSymmetric), kMixedSigns), {}};
+    // AMG fails (never success) on the band rows.
+    // The periodic difference rows are no M-matrix, but each diagonal outweighs
+    // its row's same-sign couplings (auto's rule, solver_auto.cpp): AMG converges.
+    std::set<std::string> amg = kMMatrix;
+    amg.insert(kMixedSigns.begin(), kMixedSigns.end());
+    std::set<std::string> symmetric_amg = kSymmetric;
+    symmetric_amg.insert(kMixedSigns.begin(), kMixedSigns.end());
+    t["petsc-gmres-hypre"] = {kDefaultSolverTolerance, amg, {}, kBand};
+    t["petsc-gmres-gamg"] = {kDefaultSolverTolerance, amg, {}, kBand};
+    t["petsc-cg-hypre"] = {kDefaultSolverTolerance, symmetric_amg, minus(all_systems(), symmetric_amg), {}};
     return t;
   }();
   return table;
@@ -211,10 +216,24 @@ TEST(SolverTestSystems, HaveTheStatedStructure) {
   EXPECT_GT(relative_asymmetry(test::test_system("periodic-jittered/brookshaw").A), 1e-6);
   for (const auto& name : kMMatrix) EXPECT_TRUE(inspect_rows(test::test_system(name).A).m_matrix_like()) << name;
   for (const auto& name : kBand) EXPECT_FALSE(inspect_rows(test::test_system(name).A).m_matrix_like()) << name;
+  for (const auto& name : kMMatrix) EXPECT_EQ(inspect_rows(test::test_system(name).A).same_sign_ratio, 0.0) << name;
   const RowStructure mixed = inspect_rows(test::test_system("periodic/difference").A);
   EXPECT_TRUE(mixed.symmetric);
   EXPECT_EQ(mixed.zero_diagonal, 0);
   EXPECT_GT(mixed.mixed_sign, 0);
+  // Not an M-matrix, yet every diagonal outweighs its row's same-sign
+  // off-diagonals (0.445 measured): AMG converges here (PetscSolvers tests).
+  EXPECT_GT(mixed.same_sign_ratio, 0.1);
+  EXPECT_LT(mixed.same_sign_ratio, 1.0);
+  EXPECT_TRUE(mixed.amg_suitable());
+  // Every band system has rows AMG cannot take: zero diagonals, or (jittered
+  // sets) diagonals far below their same-sign couplings (ratio 2e3 and more).
+  for (const auto& name : kBand) {
+    const RowStructure band = inspect_rows(test::test_system(name).A);
+    EXPECT_FALSE(band.amg_suitable()) << name;
+    EXPECT_GT(band.zero_diagonal + band.outweighed, 0) << name;
+  }
+  EXPECT_GT(inspect_rows(test::test_system("jittered-2d/difference").A).same_sign_ratio, 100.0);
   // The band's Neumann rows: a fifth to a third with a zero diagonal
   // (docs/method.md §8; 80 of the thesis case's 368 band rows at h/dx = 3.8).
   const System& thesis = test::test_system("thesis/difference");
@@ -245,8 +264,9 @@ TEST(Solvers, CgnrAtTheDefaultToleranceIsConvergedButInaccurate) {
 }
 
 /// Each branch of auto's selector (solvers.hpp choose_solver), and the
-/// solver it then runs: small -> cholmod; large and M-matrix-like -> AMG
-/// (CG for symmetric rows); large band rows -> a direct solver.
+/// solver it then runs: small -> cholmod; large with M-matrix-like rows, or
+/// rows whose diagonals outweigh their same-sign couplings -> AMG (CG for
+/// symmetric rows); large band rows -> a direct solver.
 TEST(AutoSolver, ChoosesByTheSizeAndTheRowsAndSaysWhy) {
   AutoPolicy small_limit;
   small_limit.direct_unknowns = 10;  // every test system counts as large
@@ -264,7 +284,9 @@ TEST(AutoSolver, ChoosesByTheSizeAndTheRowsAndSaysWhy) {
       {"periodic/brookshaw", small_limit, petsc ? "petsc-cg-hypre" : "cholmod",
        petsc ? "symmetric" : "without PETSc"},
       {"thesis/difference", small_limit, petsc ? "petsc-mumps" : "cholmod", "zero diagonal"},
-      {"periodic/difference", small_limit, petsc ? "petsc-mumps" : "cholmod", "diagonal's sign"},
+      {"jittered-2d/difference", small_limit, petsc ? "petsc-mumps" : "cholmod", "outweigh it"},
+      {"periodic/difference", small_limit, petsc ? "petsc-cg-hypre" : "cholmod",
+       petsc ? "none is outweighed" : "without PETSc"},
   };
   for (const Branch& b : branches) {
     SCOPED_TRACE(std::string(b.system) + " with direct_unknowns " + std::to_string(b.policy.direct_unknowns));

@@ -249,18 +249,33 @@ inline constexpr double kSymmetryTolerance = 1e-12;
 /// multiplying it by the sign of its diagonal, the diagonal is positive and
 /// every off-diagonal is <= 0 (Brookshaw rows; a graph Laplacian). Zero row
 /// sums then make A a singular M-matrix, the matrices AMG is built for.
+/// AMG also converges where a row's off-diagonals of the diagonal's sign are
+/// small beside the diagonal (the mirror's MLS weights, the difference
+/// Laplacian's wide stencil; docs/method.md §8.5): same_sign_ratio is the
+/// largest sum_{j != i, a_ij a_ii > 0} |a_ij| / |a_ii| over the rows with a
+/// non-zero diagonal, and `outweighed` counts the rows where it reaches 1.
 struct RowStructure {
   Eigen::Index rows = 0;
   Eigen::Index zero_diagonal = 0;  ///< rows with a_ii = 0 (the thesis's band rows: a third)
   Eigen::Index mixed_sign = 0;     ///< rows with an off-diagonal of the diagonal's sign
+  Eigen::Index outweighed = 0;     ///< rows whose same-sign off-diagonals sum to >= |a_ii|
+  double same_sign_ratio = 0.0;    ///< the largest such sum / |a_ii| (0 for an M-matrix)
   bool symmetric = false;
   bool m_matrix_like() const { return rows > 0 && zero_diagonal == 0 && mixed_sign == 0; }
+  /// Every diagonal non-zero and larger than its row's same-sign off-diagonals
+  /// together: `auto` tries AMG on such rows (choose_solver).
+  bool amg_suitable() const { return rows > 0 && zero_diagonal == 0 && outweighed == 0; }
 };
 RowStructure inspect_rows(const SparseMatrixR& A);
 
 /// Up to this many unknowns `auto` factorises: CHOLMOD solves 2D systems of
 /// this size in well under a second (0.3 s for 5 000 unknowns on a busy core).
 inline constexpr Eigen::Index kAutoDirectUnknowns = 20000;
+/// auto's AMG attempt stops here (unless SolverOptions::max_iterations says
+/// otherwise) and hands over to the direct solver: where AMG works it needs
+/// 5-40 iterations (docs/method.md §8.5), so more means it does not, and a
+/// failure should cost little beside the factorisation that follows.
+inline constexpr int kAutoAmgIterations = 200;
 
 struct AutoPolicy {
   Eigen::Index direct_unknowns = kAutoDirectUnknowns;
@@ -271,11 +286,13 @@ struct SolverChoice {
   std::string reason;
 };
 /// The selector behind `auto`:
-///   N <= direct_unknowns                  -> a direct solver;
-///   M-matrix-like rows and PETSc available -> AMG (petsc-cg-hypre if A is
-///                                           symmetric, else petsc-gmres-gamg),
-///                                           falling back to a direct solver;
-///   otherwise                             -> a direct solver.
+///   N <= direct_unknowns                   -> a direct solver;
+///   amg_suitable() rows and PETSc available -> AMG (petsc-cg-hypre if A is
+///                                            symmetric, else petsc-gmres-gamg,
+///                                            at most kAutoAmgIterations unless
+///                                            the options set a cap), falling
+///                                            back to a direct solver;
+///   otherwise                              -> a direct solver.
 /// The direct solver is cholmod for N <= direct_unknowns on one rank,
 /// petsc-mumps otherwise (when sphv has PETSc).
 SolverChoice choose_solver(const SparseMatrixR& A, const AutoPolicy& policy = {});
