@@ -141,7 +141,14 @@ class PetscAmg final : public PetscSolver {
     OwnedKsp ksp = make_aux_ksp(S_, KSPGMRES, pc, kNullVectorBackwardError, g.norm(), cap);
     OwnedVec rhs = to_petsc(g, range_);
     OwnedVec u = to_petsc(Eigen::VectorXd::Zero(A.rows()), range_);
-    SPHV_PETSC(KSPSolveTranspose(ksp, rhs, u));
+    try {
+      SPHV_PETSC(KSPSolveTranspose(ksp, rhs, u));
+    } catch (const Error& e) {
+      objects_undefined();
+      throw Error(std::string(name_) + ": the left null vector's solve (A^T y = 0, GAMG transposed) " +
+                  "failed: " + e.what() + " (the transposed solve applies the preconditioner's " +
+                  "smoothers transposed; -mg_levels_* options must allow that)");
+    }
     KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
     SPHV_PETSC(KSPGetConvergedReason(ksp, &reason));
     if (reason < 0) {

@@ -101,7 +101,12 @@ class PetscMumps final : public PetscSolver {
     OwnedVec z = to_petsc(Eigen::VectorXd::Zero(A.rows()), range_);
     {
       OptionsDb::Active active(*options_db_);
-      SPHV_PETSC(KSPSolveTranspose(ksp_, cv, z));
+      try {
+        SPHV_PETSC(KSPSolveTranspose(ksp_, cv, z));
+      } catch (const Error&) {
+        objects_undefined();  // petsc_util.hpp: never destroy what a failed solve left
+        throw;
+      }
     }
     Eigen::VectorXd y = gather(z);
     y[pin_] = 1.0;

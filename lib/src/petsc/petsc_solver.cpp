@@ -133,7 +133,12 @@ PetscSolver::KspOutcome PetscSolver::run_ksp(KSP ksp, Vec rhs, Vec x, double tar
   SPHV_PETSC(KSPSetInitialGuessNonzero(ksp, nonzero));
   {
     OptionsDb::Active active(*options_db_);
-    SPHV_PETSC(KSPSolve(ksp, rhs, x));
+    try {
+      SPHV_PETSC(KSPSolve(ksp, rhs, x));
+    } catch (const Error&) {
+      objects_undefined();
+      throw;
+    }
   }
   KspOutcome o;
   PetscInt its = 0;

@@ -2,9 +2,34 @@
 #include "petsc_util.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <string_view>
 
+#if defined(__SANITIZE_ADDRESS__)
+#define SPHV_LEAK_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SPHV_LEAK_SANITIZER 1
+#endif
+#endif
+#ifdef SPHV_LEAK_SANITIZER
+#include <sanitizer/lsan_interface.h>
+#endif
+
 namespace sphv::petsc {
+
+namespace {
+std::atomic<unsigned> g_undefined_epoch{0};
+}  // namespace
+
+void objects_undefined() { ++g_undefined_epoch; }
+unsigned undefined_epoch() { return g_undefined_epoch.load(); }
+
+void abandon([[maybe_unused]] void* object) {
+#ifdef SPHV_LEAK_SANITIZER
+  __lsan_ignore_object(object);
+#endif
+}
 
 RowRange row_range(PetscInt n) {
   PetscMPIInt rank = 0, size = 1;

@@ -33,6 +33,20 @@ void check(PetscErrorCode code, const char* what);
 /// PETSc initialised (by a ParallelSession, or now, lazily, for one process).
 void ensure_initialized();
 
+/// PETSc leaves the objects a failing KSPSolve or KSPSolveTranspose worked
+/// on in an undefined state: after `-mg_levels_pc_type sor` under the AMG
+/// solvers' transposed solve (SOR has no transpose for these matrices),
+/// destroying the KSP crashed in VecDestroy. A failed solve therefore calls
+/// objects_undefined(), and every handle that existed then lets go of its
+/// object instead of destroying it: a deliberate leak (the matrix and the
+/// hierarchy, once, after an error) rather than a crash. Under
+/// LeakSanitizer the object is marked as ignored, with what it reaches.
+void objects_undefined();
+/// How many times objects_undefined() was called.
+unsigned undefined_epoch();
+/// Lets go of a PETSc object without destroying it (objects_undefined()).
+void abandon(void* object);
+
 /// Owning handles (PETSc objects are reference counted; destroy on scope exit).
 template <class T, PetscErrorCode (*Destroy)(T*)>
 class Handle {
@@ -41,11 +55,12 @@ class Handle {
   ~Handle() { reset(); }
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
-  Handle(Handle&& o) noexcept : h_(o.h_) { o.h_ = nullptr; }
+  Handle(Handle&& o) noexcept : h_(o.h_), epoch_(o.epoch_) { o.h_ = nullptr; }
   Handle& operator=(Handle&& o) noexcept {
     if (this != &o) {
       reset();
       h_ = o.h_;
+      epoch_ = o.epoch_;
       o.h_ = nullptr;
     }
     return *this;
@@ -53,11 +68,15 @@ class Handle {
   void reset() {
     // After PetscFinalize the object is gone with PETSc (a solver that
     // outlived the ParallelSession): nothing to destroy.
-    if (h_ && !PetscFinalizeCalled) Destroy(&h_);
+    if (h_ && !PetscFinalizeCalled) {
+      if (epoch_ == undefined_epoch()) Destroy(&h_);
+      else abandon(h_);
+    }
     h_ = nullptr;
   }
   T* out() {
     reset();
+    epoch_ = undefined_epoch();
     return &h_;
   }
   T get() const { return h_; }
@@ -66,6 +85,7 @@ class Handle {
 
  private:
   T h_ = nullptr;
+  unsigned epoch_ = 0;  ///< undefined_epoch() when the object was made
 };
 using OwnedMat = Handle<Mat, MatDestroy>;
 using OwnedVec = Handle<Vec, VecDestroy>;

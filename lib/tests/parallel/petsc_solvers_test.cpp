@@ -105,6 +105,39 @@ TEST(PetscSolvers, TheOptionsStringReachesTheKsp) {
   EXPECT_TRUE(after.converged) << "options leaked into the next solver: " << after.message;
 }
 
+/// A PETSc error inside a solve (here: SOR smoothers, which PETSc cannot
+/// apply transposed on these rows, in petsc-gmres-gamg's transposed solve for
+/// the left null vector) is a status with PETSc's message. The objects PETSc
+/// left undefined are let go of, not destroyed (petsc_util.hpp): destroying
+/// them crashed in VecDestroy. The next solver works as before.
+TEST(PetscSolvers, AnErrorInsideASolveIsAStatusNotACrash) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "the objects a failed PETSc solve leaves are deliberately leaked";
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  GTEST_SKIP() << "the objects a failed PETSc solve leaves are deliberately leaked";
+#endif
+#endif
+  const test::System& s = test::test_system("periodic-jittered/brookshaw");
+  {
+    SolverOptions o;
+    o.petsc_options = "-mg_levels_ksp_type richardson -mg_levels_pc_type sor";
+    auto solver = make_solver("petsc-gmres-gamg", o);
+    solver->compute(s.A);
+    solver->solve(s.b);
+    const SolverReport& r = solver->report();
+    EXPECT_FALSE(r.converged);
+    EXPECT_EQ(r.status, SolverStatus::NumericalIssue);
+    EXPECT_NE(r.message.find("KSPSolveTranspose"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("SOR"), std::string::npos) << r.message;
+  }  // the solver and its PETSc objects go here
+  auto next = make_solver("petsc-gmres-gamg");
+  next->compute(s.A);
+  const Eigen::VectorXd q = next->solve(s.b);
+  EXPECT_TRUE(next->report().converged) << next->report().message;
+  EXPECT_LE(relative_error(q, s), kAgreement);
+}
+
 /// auto's fallback: when AMG fails (here capped at one iteration) the
 /// direct solver runs, and the report says so.
 TEST(PetscSolvers, AutoFallsBackToADirectSolverWhenAmgFails) {
