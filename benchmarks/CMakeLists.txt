@@ -42,4 +42,13 @@ foreach(src IN LISTS SPHV_BENCH_SOURCES)
       ENVIRONMENT "OMP_NUM_THREADS=2")
   endif()
 endforeach()
+if(SPHV_BUILD_TESTS AND SPHV_WITH_PETSC)
+  # The PETSc families on 2 MPI ranks (support/bench_main.hpp): every rank
+  # must make the same collective calls, which a deadlock here would show.
+  add_test(NAME bench_smoke.bench_solvers_2_ranks
+    COMMAND ${SPHV_MPIEXEC} -n 2 $<TARGET_FILE:bench_solvers> --sphv_smoke
+      --benchmark_filter=petsc --benchmark_repetitions=1)
+  set_tests_properties(bench_smoke.bench_solvers_2_ranks PROPERTIES LABELS "bench-smoke;mpi"
+    TIMEOUT 120 PROCESSORS 2 ENVIRONMENT "${SPHV_MPI_TEST_ENVIRONMENT};OMP_NUM_THREADS=1")
+endif()
 add_custom_target(sphv_benchmarks DEPENDS ${SPHV_BENCH_TARGETS})

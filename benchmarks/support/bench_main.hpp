@@ -14,6 +14,13 @@
 //                      read them).
 //   --sphv_max_n=N     lift (or lower) every per-family size cap to N, e.g.
 //                      to see how far a slow solver gets.
+//
+// Under `mpirun -n R` every rank runs the selected benchmarks, each once
+// (Iterations(1): the ranks must make the same collective calls), and rank 0
+// alone reports; the PETSc solvers distribute their rows over the ranks, the
+// rest (assembly, non-PETSc solvers) is replicated. The JSON context records
+// mpi_ranks. Filter to the petsc families: a serial solver on every rank
+// only competes for the cores.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
