@@ -12,8 +12,9 @@ namespace {
 const detail::SolverEntry kCoreSolvers[] = {
     {"auto",
      "Picks a solver from the matrix (docs/method.md §8): a direct solver when N is small, "
-     "AMG (PETSc) when the rows are M-matrix-like, a direct solver otherwise; falls back to the "
-     "direct solver if its first choice fails. The report says which and why.",
+     "AMG (PETSc) when no diagonal is zero and each outweighs its row's off-diagonals of the "
+     "same sign (M-matrix rows, the mirrored boundary's), a direct solver otherwise; falls back "
+     "to the direct solver if AMG has not converged in 200 iterations. The report says which and why.",
      false, detail::make_auto},
     {"cgnr",
      "CG on the normal equations A^T A q = A^T b (CGLS form, unpreconditioned): the thesis's "
