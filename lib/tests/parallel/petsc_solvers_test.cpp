@@ -109,15 +109,9 @@ TEST(PetscSolvers, TheOptionsStringReachesTheKsp) {
 /// apply transposed on these rows, in petsc-gmres-gamg's transposed solve for
 /// the left null vector) is a status with PETSc's message. The objects PETSc
 /// left undefined are let go of, not destroyed (petsc_util.hpp): destroying
-/// them crashed in VecDestroy. The next solver works as before.
+/// them crashed in VecDestroy. The next solver works as before. Under
+/// LeakSanitizer the abandoned objects are ignored (verification/fuzz/lsan.supp).
 TEST(PetscSolvers, AnErrorInsideASolveIsAStatusNotACrash) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "the objects a failed PETSc solve leaves are deliberately leaked";
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-  GTEST_SKIP() << "the objects a failed PETSc solve leaves are deliberately leaked";
-#endif
-#endif
   const test::System& s = test::test_system("periodic-jittered/brookshaw");
   {
     SolverOptions o;
