@@ -2,7 +2,7 @@
 // Direct factorisations are exact and fast while N is small; AMG is what
 // scales, but only on rows whose diagonal dominates the couplings of its own
 // sign (the thesis's band rows, a third with a zero diagonal and others with
-// a diagonal 1e-3 of their same-sign couplings, make BoomerAMG return NaN at
+// a diagonal 5e-4 or less of their same-sign couplings, make BoomerAMG return NaN at
 // setup and GAMG break down); the unpreconditioned and ILUT Krylov solvers
 // stall on these matrices at the sizes users run. So: direct when small, AMG
 // when the rows allow it, direct otherwise, and a direct fallback whenever
@@ -13,7 +13,7 @@
 // than the sum of its row's off-diagonals of the same sign. Strict M-matrix
 // rows were 0.2's rule; it kept AMG off the mirrored boundary, whose linear
 // MLS weights give 1-12 % of the rows small positive couplings. Measured
-// (docs/method.md §8.5): GAMG and BoomerAMG converge on every test and
+// (docs/method.md §8.3): GAMG and BoomerAMG converge on every test and
 // mirror system where the largest ratio is at most 0.54 (periodic difference
 // rows 0.45, mirror Brookshaw 2D/3D 1e-3/3e-3, 0.02 at 0.3 jitter, mirror
 // difference 0.12/0.54) and fail on every band system, where it is 2e3 or

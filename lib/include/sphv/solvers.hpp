@@ -251,7 +251,7 @@ inline constexpr double kSymmetryTolerance = 1e-12;
 /// sums then make A a singular M-matrix, the matrices AMG is built for.
 /// AMG also converges where a row's off-diagonals of the diagonal's sign are
 /// small beside the diagonal (the mirror's MLS weights, the difference
-/// Laplacian's wide stencil; docs/method.md §8.5): same_sign_ratio is the
+/// Laplacian's wide stencil; docs/method.md §8.3): same_sign_ratio is the
 /// largest sum_{j != i, a_ij a_ii > 0} |a_ij| / |a_ii| over the rows with a
 /// non-zero diagonal, and `outweighed` counts the rows where it reaches 1.
 struct RowStructure {
