@@ -12,7 +12,7 @@
 // Which rows allow AMG (RowStructure::amg_suitable): every diagonal larger
 // than the sum of its row's off-diagonals of the same sign. Strict M-matrix
 // rows were 0.2's rule; it kept AMG off the mirrored boundary, whose linear
-// MLS weights give 1-12 % of the rows small positive couplings. Measured
+// MLS weights give 1-25 % of the rows small positive couplings. Measured
 // (docs/method.md §8.3): GAMG and BoomerAMG converge on every test and
 // mirror system where the largest ratio is at most 0.54 (periodic difference
 // rows 0.45, mirror Brookshaw 2D/3D 1e-3/3e-3, 0.02 at 0.3 jitter, mirror
@@ -150,14 +150,10 @@ RowStructure inspect_rows(const SparseMatrixR& A) {
       continue;
     }
     double same_sign = 0.0;
-    bool mixed = false;
     for (SparseMatrixR::InnerIterator it(A, i); it; ++it)
-      if (it.col() != i && it.value() * diag > kSignSlack * diag * diag) {
-        mixed = true;
-        same_sign += std::abs(it.value());
-      }
+      if (it.col() != i && it.value() * diag > kSignSlack * diag * diag) same_sign += std::abs(it.value());
     const double ratio = same_sign / std::abs(diag);
-    s.mixed_sign += mixed ? 1 : 0;
+    s.mixed_sign += same_sign > 0.0 ? 1 : 0;
     s.outweighed += ratio >= 1.0 ? 1 : 0;
     s.same_sign_ratio = std::max(s.same_sign_ratio, ratio);
   }

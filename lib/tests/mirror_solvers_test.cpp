@@ -131,7 +131,7 @@ TEST_P(MirrorSolvers, AgreeWithADirectSolve) {
 // rows (cg): the mirror on a lattice only (one volume; mirror_boundary_test.cpp).
 // AMG converges on every mirrored system here, the difference Laplacian's at
 // jitter 0.1 too (docs/method.md §8.3 saw it break down at 0.3, where some
-// diagonals are 1e-4 of their rows' same-sign couplings, and auto therefore
+// diagonals are 2e-5 to 6e-4 of their rows' same-sign couplings, and auto therefore
 // factorises); on the band rows it stops at DIVERGED_ITS (§8.1), which the
 // status reports.
 INSTANTIATE_TEST_SUITE_P(

@@ -32,13 +32,6 @@
 #include "petsc_util.hpp"
 #include "sphv/parallel.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define SPHV_LEAK_SANITIZER 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SPHV_LEAK_SANITIZER 1
-#endif
-#endif
 #ifdef SPHV_LEAK_SANITIZER
 #include <sanitizer/lsan_interface.h>
 #endif

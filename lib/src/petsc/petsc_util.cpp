@@ -5,13 +5,6 @@
 #include <atomic>
 #include <string_view>
 
-#if defined(__SANITIZE_ADDRESS__)
-#define SPHV_LEAK_SANITIZER 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SPHV_LEAK_SANITIZER 1
-#endif
-#endif
 #ifdef SPHV_LEAK_SANITIZER
 #include <sanitizer/lsan_interface.h>
 #endif

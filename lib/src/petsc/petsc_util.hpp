@@ -13,6 +13,17 @@
 // still need the full q on every rank.
 #include <petscksp.h>
 
+// Built with AddressSanitizer (gcc's macro, clang's feature): its
+// LeakSanitizer is told what sphv leaves to PETSc on purpose
+// (petsc_session.cpp: start-up; abandon(): objects after a failed solve).
+#if defined(__SANITIZE_ADDRESS__)
+#define SPHV_LEAK_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SPHV_LEAK_SANITIZER 1
+#endif
+#endif
+
 #include <functional>
 #include <stdexcept>
 #include <string>
