@@ -214,7 +214,17 @@ template <int D>
 ProjectionSystem assemble_mirrored_projection(const ProjectionScheme& scheme,
                                               const Discretization<D>& d,
                                               std::span<const Vec<D>> w, const MirrorMap& map) {
-  const RowSelection fluid_rows{std::span<const Index>(map.fluid)};
+  return assemble_mirrored_projection(scheme, d, w, map, 0, map.unknowns());
+}
+
+template <int D>
+ProjectionSystem assemble_mirrored_projection(const ProjectionScheme& scheme,
+                                              const Discretization<D>& d, std::span<const Vec<D>> w,
+                                              const MirrorMap& map, std::size_t first, std::size_t count) {
+  if (first > map.unknowns() || count > map.unknowns() - first)
+    throw std::invalid_argument("assemble_mirrored_projection: unknowns [" + std::to_string(first) + ", " +
+                                std::to_string(first + count) + ") of " + std::to_string(map.unknowns()));
+  const RowSelection fluid_rows{std::span<const Index>(map.fluid).subspan(first, count)};
   ProjectionSystem rows = assemble_projection(scheme, d, w, fluid_rows);
   return {fold_mirror_columns(rows.A, map), std::move(rows.b)};
 }
@@ -224,7 +234,11 @@ ProjectionSystem assemble_mirrored_projection(const ProjectionScheme& scheme,
   template MirrorPoints mirror_points_from_normals<D>(const ParticleSet<D>&, const Box<D>&);    \
   template MirrorMap build_mirror_map<D>(const Discretization<D>&, std::span<const double>);    \
   template ProjectionSystem assemble_mirrored_projection<D>(                                     \
-      const ProjectionScheme&, const Discretization<D>&, std::span<const Vec<D>>, const MirrorMap&);
+      const ProjectionScheme&, const Discretization<D>&, std::span<const Vec<D>>, const MirrorMap&); \
+  template ProjectionSystem assemble_mirrored_projection<D>(const ProjectionScheme&,             \
+                                                            const Discretization<D>&,            \
+                                                            std::span<const Vec<D>>,             \
+                                                            const MirrorMap&, std::size_t, std::size_t);
 SPHV_INSTANTIATE(2)
 SPHV_INSTANTIATE(3)
 #undef SPHV_INSTANTIATE

@@ -10,6 +10,7 @@
 #include "sphv/formulas/evaluate.hpp"
 #include "sphv/mirror_boundary.hpp"
 #include "sphv/operators.hpp"
+#include "sphv/parallel.hpp"
 #include "sphv/particle_io.hpp"
 
 namespace sphv {
@@ -255,7 +256,7 @@ DirectComparison compare_with_direct(const ParticleSet<D>& ps, const ProjectionS
                                      const Eigen::VectorXd& q, const ProjectionOptions& opt,
                                      const std::string& solver_used) {
   DirectComparison c;
-  const auto n = static_cast<std::size_t>(sys.A.rows());
+  const auto n = static_cast<std::size_t>(sys.A.cols());
   const bool direct = is_direct_solver(solver_used);
   if (opt.direct_check == DirectCheck::Never) {
     c.skipped_why = "not requested";
@@ -273,7 +274,9 @@ DirectComparison compare_with_direct(const ParticleSet<D>& ps, const ProjectionS
   c.reference = solver_used == "cholmod" ? "spqr" : "cholmod";
   SolverOptions so;  // the reference's own default tolerance
   auto ref = make_solver(c.reference, so);
-  ref->compute(sys.A);
+  const bool whole = sys.A.rows() == sys.A.cols();
+  const SparseMatrixR gathered = whole ? SparseMatrixR() : gather_rows(sys.A);  // every rank's rows
+  ref->compute(whole ? sys.A : gathered);
   const Eigen::VectorXd qd = without_fluid_mean(ps, ref->solve(sys.b));
   c.reference_converged = ref->report().converged;
   c.seconds = ref->report().setup_seconds + ref->report().solve_seconds;
@@ -286,12 +289,16 @@ DirectComparison compare_with_direct(const ParticleSet<D>& ps, const ProjectionS
 }
 
 /// The system of the chosen boundary treatment (ProjectionOptions::boundary)
-/// for the scheme's rows; fills the result's unknowns, sizes and mirror counts.
+/// for the scheme's rows, all of them or (distribute) this rank's share
+/// with b gathered whole; fills the result's unknowns, sizes and mirror
+/// counts (res.assembly_ranks > 1 when distributed), and returns the global
+/// index of the first row.
 template <int D>
-ProjectionSystem assemble_for_boundary(const ProjectionScheme& scheme, const Discretization<D>& d,
-                                       std::span<const Vec<D>> w, const ProjectionOptions& opt,
-                                       std::optional<MirrorMap>& mirror, ProjectionResult<D>& res) {
-  ProjectionSystem sys;
+std::size_t assemble_for_boundary(const ProjectionScheme& scheme, const Discretization<D>& d,
+                                  std::span<const Vec<D>> w, const ProjectionOptions& opt, bool distribute,
+                                  std::optional<MirrorMap>& mirror, ProjectionResult<D>& res,
+                                  ProjectionSystem& sys) {
+  RowBlock block;
   if (opt.boundary == BoundaryTreatment::Mirror) {
     if (opt.mirror_points.empty() && d.ps.count(Kind::Boundary) > 0)
       throw std::invalid_argument(
@@ -299,18 +306,34 @@ ProjectionSystem assemble_for_boundary(const ProjectionScheme& scheme, const Dis
           "(ProjectionOptions::mirror_points: mirror_points_of(layout) or "
           "mirror_points_from_normals(particles, box))");
     mirror = build_mirror_map(d, std::span<const double>(opt.mirror_points));
-    sys = assemble_mirrored_projection(scheme, d, w, *mirror);
+    const std::size_t n = mirror->unknowns();
+    distribute = distribute && n >= static_cast<std::size_t>(parallel_size());  // every rank a row
+    block = distribute ? parallel_row_block(n) : RowBlock{0, n, n};
+    sys = assemble_mirrored_projection(scheme, d, w, *mirror, block.first, block.count);
     res.unknowns.assign(mirror->fluid.begin(), mirror->fluid.end());
     res.mirror_copies = mirror->copies;
     res.mirror_shepard = mirror->shepard_fallbacks;
   } else {
-    sys = assemble_projection(scheme, d, w);
-    res.unknowns.resize(static_cast<std::size_t>(sys.A.rows()));
-    for (std::size_t i = 0; i < res.unknowns.size(); ++i) res.unknowns[i] = i;  // every particle
+    const std::size_t n = d.ps.size();
+    distribute = distribute && n >= static_cast<std::size_t>(parallel_size());
+    block = distribute ? parallel_row_block(n) : RowBlock{0, n, n};
+    std::vector<Index> mine(block.count);
+    for (std::size_t k = 0; k < block.count; ++k) mine[k] = static_cast<Index>(block.first + k);
+    sys = assemble_projection(scheme, d, w, block.whole() ? RowSelection{} : RowSelection(mine));
+    res.unknowns.resize(n);
+    for (std::size_t i = 0; i < n; ++i) res.unknowns[i] = i;  // every particle
   }
-  res.rows = static_cast<std::size_t>(sys.A.rows());
-  res.nonzeros = static_cast<std::size_t>(sys.A.nonZeros());
-  return sys;
+  res.rows = block.global;
+  res.local_rows = block.count;
+  double nonzeros = static_cast<double>(sys.A.nonZeros());
+  if (distribute) {
+    res.assembly_ranks = parallel_size();
+    sum_over_ranks(std::span<double>(&nonzeros, 1));
+    const std::vector<double> b = allgather(std::span<const double>(sys.b.data(), static_cast<std::size_t>(sys.b.size())));
+    sys.b = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
+  }
+  res.nonzeros = static_cast<std::size_t>(nonzeros);
+  return block.first;
 }
 
 }  // namespace
@@ -340,10 +363,12 @@ ProjectionResult<D> project(const Discretization<D>& d, std::span<const Vec<D>> 
   ProjectionResult<D> res;
   res.boundary = opt.boundary;
   std::optional<MirrorMap> mirror;
-  ProjectionSystem sys = assemble_for_boundary(scheme, d, w, opt, mirror, res);
+  ProjectionSystem sys;
+  const bool may_distribute = parallel_size() > 1 && solver.accepts_row_blocks();
+  const std::size_t first = assemble_for_boundary(scheme, d, w, opt, may_distribute, mirror, res, sys);
   res.assembly_seconds = seconds_since(t0);
 
-  solver.compute(sys.A);
+  solver.compute_rows(sys.A, static_cast<Eigen::Index>(first));
   const Eigen::VectorXd qv = solver.solve(sys.b);
   res.report = solver.report();
   res.direct_check = compare_with_direct(d.ps, sys, qv, opt, res.report.solver);
@@ -359,7 +384,10 @@ ProjectionResult<D> project(const Discretization<D>& d, std::span<const Vec<D>> 
   for (std::size_t i = 0; i < n; ++i) res.v[i] = w[i] - res.grad_q[i];
   res.div_before = divergence(scheme.rhs_divergence, d, w);
   res.div_after = divergence(scheme.rhs_divergence, d, std::span<const Vec<D>>(res.v));
-  if (opt.keep_system) res.system = std::move(sys);
+  if (opt.keep_system) {
+    if (res.assembly_ranks > 1) sys.A = gather_rows(sys.A);
+    res.system = std::move(sys);
+  }
   return res;
 }
 

@@ -65,10 +65,12 @@ class AutoSolver final : public Solver {
   ConvergenceMeasure measure() const override {
     return delegate_ ? delegate_->measure() : ConvergenceMeasure::NormalEquations;
   }
+  /// On several ranks every candidate is a petsc-* solver (direct_solver).
+  bool accepts_row_blocks() const override { return petsc_available(); }
 
  protected:
   void do_compute(const SparseMatrixR& A, SolverReport& r) override {
-    choice_ = choose_solver(A, policy_);
+    choice_ = choose_solver(A, policy_, first_row());
     next_ = 0;
     attempts_.clear();
     if (!start_next(A)) {
@@ -111,7 +113,7 @@ class AutoSolver final : public Solver {
       // Every candidate but the last (the direct fallback) is AMG.
       if (name != choice_.candidates.back() && o.max_iterations <= 0) o.max_iterations = kAutoAmgIterations;
       delegate_ = make_solver(name, o);
-      delegate_->compute(A);
+      delegate_->compute_rows(A, first_row());
       if (delegate_->info() == SolverStatus::Success) return true;
       attempts_ += (attempts_.empty() ? "" : "; ") + std::string(delegate_->name()) +
                    " refused the matrix (" + delegate_->report().message + ")";
@@ -136,13 +138,14 @@ class AutoSolver final : public Solver {
 
 }  // namespace
 
-RowStructure inspect_rows(const SparseMatrixR& A) {
+RowStructure inspect_rows(const SparseMatrixR& A, Eigen::Index first_row) {
   RowStructure s;
-  s.rows = A.rows();
+  s.rows = A.cols();
   for (Eigen::Index i = 0; i < A.outerSize(); ++i) {
     double diag = 0.0, row_max = 0.0;
+    const Eigen::Index global = first_row + i;
     for (SparseMatrixR::InnerIterator it(A, i); it; ++it) {
-      if (it.col() == i) diag = it.value();
+      if (it.col() == global) diag = it.value();
       row_max = std::max(row_max, std::abs(it.value()));
     }
     if (!(std::abs(diag) > kZeroDiagonal * row_max)) {
@@ -151,19 +154,28 @@ RowStructure inspect_rows(const SparseMatrixR& A) {
     }
     double same_sign = 0.0;
     for (SparseMatrixR::InnerIterator it(A, i); it; ++it)
-      if (it.col() != i && it.value() * diag > kSignSlack * diag * diag) same_sign += std::abs(it.value());
+      if (it.col() != global && it.value() * diag > kSignSlack * diag * diag) same_sign += std::abs(it.value());
     const double ratio = same_sign / std::abs(diag);
     s.mixed_sign += same_sign > 0.0 ? 1 : 0;
     s.outweighed += ratio >= 1.0 ? 1 : 0;
     s.same_sign_ratio = std::max(s.same_sign_ratio, ratio);
   }
-  s.symmetric = relative_asymmetry(A) <= kSymmetryTolerance;
+  if (A.rows() != A.cols()) {  // a rank's rows: count over every rank (exact in doubles below 2^53)
+    double counts[] = {static_cast<double>(s.zero_diagonal), static_cast<double>(s.mixed_sign),
+                       static_cast<double>(s.outweighed)};
+    sum_over_ranks(counts);
+    s.zero_diagonal = static_cast<Eigen::Index>(counts[0]);
+    s.mixed_sign = static_cast<Eigen::Index>(counts[1]);
+    s.outweighed = static_cast<Eigen::Index>(counts[2]);
+    s.same_sign_ratio = max_over_ranks(s.same_sign_ratio);
+  }
+  s.symmetric = relative_asymmetry(A, first_row) <= kSymmetryTolerance;
   return s;
 }
 
-SolverChoice choose_solver(const SparseMatrixR& A, const AutoPolicy& policy) {
+SolverChoice choose_solver(const SparseMatrixR& A, const AutoPolicy& policy, Eigen::Index first_row) {
   SolverChoice c;
-  const Eigen::Index n = A.rows();
+  const Eigen::Index n = A.cols();
   const std::string direct = direct_solver(n, policy);
   if (n <= policy.direct_unknowns) {
     c.candidates = {direct};
@@ -171,7 +183,7 @@ SolverChoice choose_solver(const SparseMatrixR& A, const AutoPolicy& policy) {
                " unknowns: a direct factorisation is exact and fast";
     return c;
   }
-  const RowStructure rows = inspect_rows(A);
+  const RowStructure rows = inspect_rows(A, first_row);
   const std::string what =
       rows.m_matrix_like()
           ? "every row is M-matrix-like (positive diagonal after a sign flip, non-positive off-diagonals" +

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "solver_impl.hpp"
+#include "sphv/parallel.hpp"
 
 namespace sphv {
 
@@ -56,7 +57,10 @@ std::string_view measure_name(ConvergenceMeasure m) {
              : "projected-system backward error |Aq-b'|/(|A||q|+|b'|)";
 }
 
-double matrix_norm_bound(const SparseMatrixR& A) {
+namespace {
+
+/// matrix_norm_bound of the whole matrix from this rank's rows (or all of them).
+double norm_bound_of_rows(const SparseMatrixR& A, bool distributed) {
   Eigen::VectorXd col = Eigen::VectorXd::Zero(A.cols());
   double row_max = 0.0;
   for (Eigen::Index i = 0; i < A.outerSize(); ++i) {
@@ -67,8 +71,47 @@ double matrix_norm_bound(const SparseMatrixR& A) {
     }
     row_max = std::max(row_max, row);
   }
+  if (distributed) {
+    sum_over_ranks(std::span<double>(col.data(), static_cast<std::size_t>(col.size())));
+    row_max = max_over_ranks(row_max);
+  }
   const double col_max = col.size() > 0 ? col.maxCoeff() : 0.0;
   return std::sqrt(row_max * col_max);
+}
+
+}  // namespace
+
+double matrix_norm_bound(const SparseMatrixR& A) { return norm_bound_of_rows(A, false); }
+
+double relative_asymmetry(const SparseMatrixR& rows, Eigen::Index first_row) {
+  if (first_row == 0 && rows.rows() == rows.cols()) return relative_asymmetry(rows);
+  return detail::distributed_relative_asymmetry(rows, first_row);
+}
+
+SparseMatrixR gather_rows(const SparseMatrixR& rows) {
+  SparseMatrixR A = rows;
+  A.makeCompressed();
+  if (parallel_size() == 1) return A;
+  std::vector<int> lengths(static_cast<std::size_t>(A.rows()));
+  for (Eigen::Index i = 0; i < A.rows(); ++i)
+    lengths[static_cast<std::size_t>(i)] = A.outerIndexPtr()[i + 1] - A.outerIndexPtr()[i];
+  const std::vector<int> all_lengths = allgather(std::span<const int>(lengths));
+  const std::vector<int> columns =
+      allgather(std::span<const int>(A.innerIndexPtr(), static_cast<std::size_t>(A.nonZeros())));
+  const std::vector<double> values =
+      allgather(std::span<const double>(A.valuePtr(), static_cast<std::size_t>(A.nonZeros())));
+  const auto n = static_cast<Eigen::Index>(all_lengths.size());
+  if (n != A.cols())
+    throw std::invalid_argument("gather_rows: the ranks hold " + std::to_string(n) + " rows of a matrix with " +
+                                std::to_string(A.cols()) + " columns");
+  SparseMatrixR whole(n, n);
+  whole.resizeNonZeros(static_cast<Eigen::Index>(values.size()));
+  whole.outerIndexPtr()[0] = 0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    whole.outerIndexPtr()[i + 1] = whole.outerIndexPtr()[i] + all_lengths[static_cast<std::size_t>(i)];
+  std::copy(columns.begin(), columns.end(), whole.innerIndexPtr());
+  std::copy(values.begin(), values.end(), whole.valuePtr());
+  return whole;
 }
 
 double detail::norm_without_mean(const Eigen::VectorXd& q) {
@@ -154,7 +197,23 @@ void Solver::compute(const SparseMatrixR& A) {
     throw std::invalid_argument("solver " + std::string(name()) + ": matrix is " +
                                 std::to_string(A.rows()) + " x " + std::to_string(A.cols()) +
                                 ", not square");
+  compute_rows(A, 0);
+}
+
+void Solver::compute_rows(const SparseMatrixR& A, Eigen::Index first_row) {
+  const bool whole = first_row == 0 && A.rows() == A.cols();
+  if (!whole) {
+    const RowBlock mine = parallel_row_block(static_cast<std::size_t>(A.cols()));
+    if (static_cast<std::size_t>(first_row) != mine.first || static_cast<std::size_t>(A.rows()) != mine.count)
+      throw std::invalid_argument("solver " + std::string(name()) + ": rows [" + std::to_string(first_row) +
+                                  ", " + std::to_string(first_row + A.rows()) + ") of a " +
+                                  std::to_string(A.cols()) + "-column matrix are not this rank's share [" +
+                                  std::to_string(mine.first) + ", " + std::to_string(mine.first + mine.count) +
+                                  ") (parallel_row_block)");
+  }
   A_ = &A;
+  first_row_ = first_row;
+  n_ = A.cols();
   report_ = SolverReport{};
   report_.solver = std::string(name());
   report_.measure = measure();
@@ -162,11 +221,18 @@ void Solver::compute(const SparseMatrixR& A) {
   report_.status = SolverStatus::Success;
   rss_before_kb_ = peak_rss_kb();
   const auto t0 = std::chrono::steady_clock::now();
-  A_norm_ = matrix_norm_bound(A);
+  A_norm_ = norm_bound_of_rows(A, !whole);
   report_.matrix_norm = A_norm_;
   left_null_.resize(0);
   try {
-    do_compute(A, report_);
+    if (!whole && !accepts_row_blocks()) {
+      report_.status = SolverStatus::InvalidInput;
+      report_.message = std::string(name()) + " needs the whole matrix on every rank, and was given rank " +
+                        std::to_string(parallel_rank()) + "'s rows only (the petsc-* solvers and auto " +
+                        "work on distributed rows)";
+    } else {
+      do_compute(A, report_);
+    }
     if (report_.status == SolverStatus::Success && measure() == ConvergenceMeasure::ProjectedSystem) {
       left_null_ = left_null(A);
       report_.memory_bytes += static_cast<std::size_t>(left_null_.size()) * sizeof(double);
@@ -180,7 +246,32 @@ void Solver::compute(const SparseMatrixR& A) {
   setup_ok_ = report_.status == SolverStatus::Success;
 }
 
-Eigen::VectorXd Solver::left_null(const SparseMatrixR& A) { return left_null_vector(A); }
+Eigen::VectorXd Solver::left_null(const SparseMatrixR& A) {
+  if (distributed()) throw std::logic_error(std::string(name()) + ": no left null vector of distributed rows");
+  return left_null_vector(A);
+}
+
+Eigen::VectorXd Solver::product(const Eigen::VectorXd& q) const {
+  const Eigen::VectorXd mine = (*A_) * q;
+  if (!distributed()) return mine;
+  const std::vector<double> all = allgather(std::span<const double>(mine.data(), static_cast<std::size_t>(mine.size())));
+  return Eigen::Map<const Eigen::VectorXd>(all.data(), static_cast<Eigen::Index>(all.size()));
+}
+
+Eigen::VectorXd Solver::transpose_product(const Eigen::VectorXd& r) const {
+  if (!distributed()) return A_->transpose() * r;
+  Eigen::VectorXd t = A_->transpose() * r.segment(first_row_, A_->rows());
+  sum_over_ranks(std::span<double>(t.data(), static_cast<std::size_t>(t.size())));
+  return t;
+}
+
+Eigen::VectorXd Solver::whole_diagonal() const {
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(A_->rows());
+  for (Eigen::Index i = 0; i < A_->rows(); ++i) d[i] = A_->coeff(i, first_row_ + i);
+  if (!distributed()) return d;
+  const std::vector<double> all = allgather(std::span<const double>(d.data(), static_cast<std::size_t>(d.size())));
+  return Eigen::Map<const Eigen::VectorXd>(all.data(), static_cast<Eigen::Index>(all.size()));
+}
 
 double Solver::measure_denominator(double q_norm) const {
   return measure() == ConvergenceMeasure::NormalEquations ? A_norm_ * A_norm_ * q_norm + Atb0_norm_
@@ -188,15 +279,15 @@ double Solver::measure_denominator(double q_norm) const {
 }
 
 double Solver::measure_of(const Eigen::VectorXd& q) const {
-  const Eigen::VectorXd r = (*A_) * q - b_work_;
-  const double num = measure() == ConvergenceMeasure::NormalEquations ? (A_->transpose() * r).norm()
+  const Eigen::VectorXd r = product(q) - b_work_;
+  const double num = measure() == ConvergenceMeasure::NormalEquations ? transpose_product(r).norm()
                                                                       : r.norm();
   const double den = measure_denominator(detail::norm_without_mean(q));
   return den > 0.0 ? num / den : num;
 }
 
 double Solver::record(const Eigen::VectorXd& q, SolverReport& r) const {
-  const double res = ((*A_) * q - b0_).norm();
+  const double res = (product(q) - b0_).norm();
   r.residual_history.push_back(b0_norm_ > 0.0 ? res / b0_norm_ : res);
   const double m = measure_of(q);
   r.measure_history.push_back(m);
@@ -204,13 +295,12 @@ double Solver::record(const Eigen::VectorXd& q, SolverReport& r) const {
 }
 
 void Solver::prepare_rhs(const Eigen::VectorXd& b) {
-  if (b.size() != A_->rows())
+  if (b.size() != n_)
     throw std::invalid_argument("right-hand side has " + std::to_string(b.size()) +
-                                " entries for a matrix with " + std::to_string(A_->rows()) +
-                                " rows");
+                                " entries for a matrix with " + std::to_string(n_) + " rows");
   b0_ = b;
   b0_norm_ = b.norm();
-  Atb0_ = A_->transpose() * b;
+  Atb0_ = transpose_product(b);
   Atb0_norm_ = Atb0_.norm();
   b_work_ = b;
   // NormalEquations solvers work on b itself: A^T b' = A^T b, so the measure
@@ -222,15 +312,14 @@ void Solver::prepare_rhs(const Eigen::VectorXd& b) {
 
 Eigen::VectorXd Solver::solve(const Eigen::VectorXd& b) {
   if (A_ == nullptr) throw std::logic_error("Solver::solve called before compute");
-  return run(b, Eigen::VectorXd::Zero(A_->rows()));
+  return run(b, Eigen::VectorXd::Zero(n_));
 }
 
 Eigen::VectorXd Solver::solve_with_guess(const Eigen::VectorXd& b, const Eigen::VectorXd& q0) {
   if (A_ == nullptr) throw std::logic_error("Solver::solve_with_guess called before compute");
-  if (q0.size() != A_->rows())
+  if (q0.size() != n_)
     throw std::invalid_argument("initial guess has " + std::to_string(q0.size()) +
-                                " entries for a matrix with " + std::to_string(A_->rows()) +
-                                " rows");
+                                " entries for a matrix with " + std::to_string(n_) + " rows");
   if (!q0.allFinite()) throw std::invalid_argument("initial guess is not finite");
   return run(b, q0);
 }
@@ -242,9 +331,9 @@ Eigen::VectorXd Solver::run(const Eigen::VectorXd& b, Eigen::VectorXd q) {
   report_.converged = false;
   report_.guess_accepted = false;
   if (!setup_ok_) {  // compute() failed or refused: its status and messages stand
-    if (b.size() != A_->rows()) prepare_rhs(b);  // throws the size error
+    if (b.size() != n_) prepare_rhs(b);  // throws the size error
     report_.residual = report_.normal_residual = report_.measured = kNaN;  // nothing was solved
-    return Eigen::VectorXd::Zero(A_->rows());
+    return Eigen::VectorXd::Zero(n_);
   }
   prepare_rhs(b);
   report_.backend_reason.clear();
@@ -277,10 +366,10 @@ void Solver::verify(Outcome out, const Eigen::VectorXd& q) {
     out.status = out.status == SolverStatus::Success ? SolverStatus::NumericalIssue : out.status;
     append(out.message, "solution is not finite");
   }
-  const Eigen::VectorXd r = finite ? Eigen::VectorXd((*A_) * q - b0_) : Eigen::VectorXd();
+  const Eigen::VectorXd r = finite ? Eigen::VectorXd(product(q) - b0_) : Eigen::VectorXd();
   report_.residual = finite ? (b0_norm_ > 0.0 ? r.norm() / b0_norm_ : r.norm()) : kInf;
   report_.normal_residual =
-      finite ? (Atb0_norm_ > 0.0 ? (A_->transpose() * r).norm() / Atb0_norm_ : 0.0) : kInf;
+      finite ? (Atb0_norm_ > 0.0 ? transpose_product(r).norm() / Atb0_norm_ : 0.0) : kInf;
   report_.measured = finite ? measure_of(q) : kInf;
   // Never claim convergence that the returned q does not show.
   if (out.status == SolverStatus::Success && !(report_.measured <= opt_.tolerance)) {

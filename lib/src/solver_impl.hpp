@@ -89,7 +89,12 @@ struct RefinementResult {
 };
 /// q holds the starting guess (zero or a warm start); throws what
 /// `correction` throws.
-RefinementResult refine(const SparseMatrixR& A, const Eigen::VectorXd& b, Eigen::VectorXd& q,
-                        const Refinement& how);
+/// `times_A` computes A q (Solver::product, whole on every rank).
+RefinementResult refine(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& times_A,
+                        const Eigen::VectorXd& b, Eigen::VectorXd& q, const Refinement& how);
+
+/// relative_asymmetry of a matrix whose rows are distributed over the ranks
+/// (the PETSc backend: the transpose is PETSc's; collective).
+double distributed_relative_asymmetry(const SparseMatrixR& rows, Eigen::Index first_row);
 
 }  // namespace sphv::detail

@@ -16,12 +16,12 @@ constexpr double kContraction = 0.5;
 
 }  // namespace
 
-RefinementResult refine(const SparseMatrixR& A, const Eigen::VectorXd& b, Eigen::VectorXd& q,
-                        const Refinement& how) {
+RefinementResult refine(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& times_A,
+                        const Eigen::VectorXd& b, Eigen::VectorXd& q, const Refinement& how) {
   RefinementResult res;
   double previous_step = -1.0;
   for (int step = 0; step <= how.max_steps; ++step) {
-    const Eigen::VectorXd dq = how.correction(b - A * q);
+    const Eigen::VectorXd dq = how.correction(b - times_A(q));
     q += dq;
     res.steps = step;
     const double qn = norm_without_mean(q);

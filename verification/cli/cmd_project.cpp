@@ -174,7 +174,10 @@ nlohmann::json report_json(const ReadySet<D>& set, const ProjectionResult<D>& r,
                  {"method", rep.memory_method},
                  {"peak_rss_growth_bytes", rep.peak_rss_growth_bytes},
                  {"process_peak_rss_bytes", peak_rss_bytes()}};
-  j["parallel"] = {{"ranks", parallel_size()}, {"threads", omp_get_max_threads()}};
+  j["parallel"] = {{"ranks", parallel_size()},
+                   {"threads", omp_get_max_threads()},
+                   {"assembly", r.assembly_ranks > 1 ? "distributed" : "replicated"},
+                   {"rank0_rows", r.local_rows}};
   j["particles"] = {{"total", ps.size()}, {"fluid", ps.count(Kind::Fluid)},
                     {"boundary", ps.count(Kind::Boundary)}, {"dimension", D}};
   auto fluid = [](const ParticleSet<D>& p, std::size_t i) { return p.is_fluid(i); };

@@ -97,20 +97,24 @@ if(SPHV_WITH_PETSC)
   set_tests_properties(cli.project_petsc_options PROPERTIES LABELS unit)
 
   # mpirun -n 2: the same q as one rank (to rounding: the ranks' reductions
-  # are ordered differently), one report saying 2 ranks.
+  # are ordered differently), one report saying 2 ranks, each of which
+  # assembled only its own rows (1600 particles: rank 0 the first 800).
   set(_proj_mpi "${SPHV_MPIEXEC} -n 2")
   set(_proj_cmp "/usr/bin/python3 '${CMAKE_CURRENT_LIST_DIR}/scripts/compare_columns.py'")
   add_test(NAME cli.project_mpirun_2_ranks
-    COMMAND /bin/sh -c "cd '${_proj_work}' && rm -rf mpi && mkdir mpi && cd mpi && ${_proj_mlayout} && ${_proj_m} --solver petsc-mumps --out R1.csv && ${_proj_mpi} ${_proj_m} --solver petsc-mumps --out R2.csv --report S2.json && ${_proj_cmp} R1.csv R2.csv q 1e-12 && grep -q '\"ranks\": 2' S2.json")
+    COMMAND /bin/sh -c "cd '${_proj_work}' && rm -rf mpi && mkdir mpi && cd mpi && ${_proj_mlayout} && ${_proj_m} --solver petsc-mumps --out R1.csv && ${_proj_mpi} ${_proj_m} --solver petsc-mumps --out R2.csv --report S2.json && ${_proj_cmp} R1.csv R2.csv q 1e-12 && grep -q '\"ranks\": 2' S2.json && grep -q '\"assembly\": \"distributed\"' S2.json && grep -q '\"rank0_rows\": 800' S2.json")
   set_tests_properties(cli.project_mpirun_2_ranks PROPERTIES LABELS "unit;mpi" PROCESSORS 2
     ENVIRONMENT "${SPHV_MPI_TEST_ENVIRONMENT}")
 
   # --boundary mirror on the thesis's layout (walls: the unit square): the
   # unknowns are the 361 fluid particles, every particle still gets a row of
   # R.csv, AMG converges and agrees with the direct solve; 2 ranks give 1's q.
+  # On 2 ranks each assembles its own rows (rank 0: 181), and the rows they
+  # gather for --write-system and the direct check are the one rank's system,
+  # entry for entry (the same code computes each row, wherever it runs).
   set(_proj_mirror "$<TARGET_FILE:sphv_cli> project --particles P.csv --kernel poly6 --h 0.2 --laplacian brookshaw --velocity ${_proj_w} --boundary mirror --box 0,0,1,1")
   add_test(NAME cli.project_mirror_boundary
-    COMMAND /bin/sh -c "cd '${_proj_work}' && rm -rf mirror && mkdir mirror && cd mirror && ${_proj_layout} && ${_proj_mirror} --solver petsc-gmres-hypre --out R.csv --report S.json && ${_proj_mpi} ${_proj_mirror} --solver petsc-gmres-hypre --out R2.csv && ${_proj_cmp} R.csv R2.csv q 1e-8 && /usr/bin/python3 -c \"import json; j = json.load(open('S.json')); d = j['direct_check']; b = j['boundary']; assert j['converged'] and d['done'] and d['max_relative'] < 1e-8 and b['treatment'] == 'mirror' and b['unknowns'] == 361 and b['mirror']['copied'] == 368 and j['matrix']['rows'] == 361, (d, b); assert sum(1 for l in open('R.csv') if not l.startswith('#')) == 1 + 729\"")
+    COMMAND /bin/sh -c "cd '${_proj_work}' && rm -rf mirror && mkdir mirror && cd mirror && ${_proj_layout} && ${_proj_mirror} --solver petsc-gmres-hypre --out R.csv --report S.json --write-system sys1 && ${_proj_mpi} ${_proj_mirror} --solver petsc-gmres-hypre --out R2.csv --report S2.json --write-system sys2 && ${_proj_cmp} R.csv R2.csv q 1e-8 && for f in A.mtx b.mtx unknowns.csv; do grep -v '^[%#]' sys1/$f > d1 && grep -v '^[%#]' sys2/$f > d2 && cmp d1 d2 || exit 1; done && /usr/bin/python3 -c \"import json; j = json.load(open('S2.json')); p = j['parallel']; d = j['direct_check']; assert j['converged'] and p['ranks'] == 2 and p['assembly'] == 'distributed' and p['rank0_rows'] == 181 and j['matrix']['rows'] == 361 and d['done'] and d['max_relative'] < 1e-8, (p, d)\" && /usr/bin/python3 -c \"import json; j = json.load(open('S.json')); d = j['direct_check']; b = j['boundary']; assert j['converged'] and d['done'] and d['max_relative'] < 1e-8 and b['treatment'] == 'mirror' and b['unknowns'] == 361 and b['mirror']['copied'] == 368 and j['matrix']['rows'] == 361, (d, b); assert sum(1 for l in open('R.csv') if not l.startswith('#')) == 1 + 729\"")
   set_tests_properties(cli.project_mirror_boundary PROPERTIES LABELS "unit;mpi" PROCESSORS 2
     ENVIRONMENT "${SPHV_MPI_TEST_ENVIRONMENT}")
 endif()

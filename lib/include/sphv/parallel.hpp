@@ -15,7 +15,9 @@
 // that never calls MPI itself.
 //
 // sphv built without PETSc: the session does nothing, there is one rank.
+#include <cstddef>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -62,6 +64,24 @@ class SharedCounter {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+/// A rank's share of an n-row object: rows [first, first + count). The
+/// contiguous split PETSc uses (PETSC_DECIDE): the first n % R ranks get one
+/// row more. The projection's distributed assembly (projection.hpp) and the
+/// petsc-* solvers' matrices and vectors use the same split.
+struct RowBlock {
+  std::size_t first = 0, count = 0, global = 0;
+  bool whole() const { return first == 0 && count == global; }
+};
+RowBlock parallel_row_block(std::size_t n);
+/// Collectives over every rank (each rank calls them, in the same order);
+/// one rank: the identity. allgather returns every rank's `mine`
+/// concatenated in rank order, on every rank (the sizes may differ).
+std::vector<double> allgather(std::span<const double> mine);
+std::vector<int> allgather(std::span<const int> mine);
+/// Element-wise sum over the ranks, in place; the result is the same bytes
+/// on every rank.
+void sum_over_ranks(std::span<double> values);
+double max_over_ranks(double x);
 /// True when sphv was built with PETSc (the petsc-* solvers exist).
 bool petsc_available();
 /// Why PETSc cannot parse an options string (SolverOptions::petsc_options),

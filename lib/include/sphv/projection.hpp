@@ -149,6 +149,10 @@ struct ProjectionResult {
   SolverReport report;            ///< converged flag, iterations, residuals, times
   DirectComparison direct_check;
   std::size_t rows = 0, nonzeros = 0;
+  /// The distributed assembly (project's comment): how many ranks shared
+  /// the rows, and how many this rank assembled (all of them on one rank).
+  int assembly_ranks = 1;
+  std::size_t local_rows = 0;
   double assembly_seconds = 0.0;
   /// The particle index of each unknown (row of A): every particle (band
   /// formulation), the fluid particles with mirrored boundaries.
@@ -167,7 +171,13 @@ struct ProjectionResult {
 /// converge is returned with report.converged == false (the fields are still
 /// filled, from the solver's last iterate); callers decide. Throws
 /// std::invalid_argument for an unknown solver or bad input. Under MPI every
-/// rank calls it with the same particles and gets the same result.
+/// rank calls it with the same particles and gets the same result. With
+/// several ranks and a solver that takes distributed rows (the petsc-*
+/// solvers, auto; Solver::accepts_row_blocks) each rank assembles only the
+/// rows of the unknowns it owns, parallel_row_block(N) in unknown order
+/// (particle order; sphv's layouts are generated slab by slab, so a rank's
+/// particles are a spatial slab), and the solver works on those rows; b and
+/// q are gathered whole. The direct check and keep_system gather the rows.
 template <int D>
 ProjectionResult<D> project(const Discretization<D>& d, std::span<const Vec<D>> w,
                             const ProjectionOptions& options = {});

@@ -48,10 +48,13 @@
 // and never reports convergence that it does not confirm (a numerical outcome
 // is a status, never a silent result).
 //
-// Parallel runs (docs/method.md §8): the PETSc solvers (registered when sphv
-// is built with PETSc) run on every MPI rank of PETSC_COMM_WORLD; for now each
-// rank passes the whole matrix to compute() and the solver inserts its own
-// row range. Create one sphv::ParallelSession (parallel.hpp) in main().
+// Parallel runs (docs/method.md §8.4): the PETSc solvers (registered when
+// sphv is built with PETSc) run on every MPI rank of PETSC_COMM_WORLD. Each
+// rank passes either the whole matrix to compute(), or only its own rows to
+// compute_rows() (parallel_row_block(N): what sphv::project assembles on
+// several ranks). Vectors (b, q, y) are whole on every rank; the base class
+// reduces its products and norms over the ranks, so that every rank reaches
+// the same verdict. Create one sphv::ParallelSession (parallel.hpp) in main().
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <cstddef>
@@ -149,6 +152,16 @@ class Solver {
   /// Analyses / factorises A (square). Keeps a reference: A must outlive
   /// every solve. Calling it again replaces the factorisation.
   void compute(const SparseMatrixR& A);
+  /// The same from this rank's rows of an N x N matrix: `rows` is rows
+  /// [first_row, first_row + rows.rows()) with global columns (rows.cols() =
+  /// N), and the ranks' rows must be parallel_row_block(N). The whole matrix
+  /// (first_row 0, N rows) is compute(A). A solver that needs the whole
+  /// matrix (accepts_row_blocks() false) refuses a share: InvalidInput.
+  /// solve() then takes and returns whole vectors on every rank.
+  void compute_rows(const SparseMatrixR& rows, Eigen::Index first_row);
+  /// True for the solvers that work on a rank's share of the rows: the
+  /// petsc-* solvers, and auto when sphv is built with PETSc.
+  virtual bool accepts_row_blocks() const { return false; }
   /// One least-squares solution of A q = b (constant not fixed), from q = 0.
   /// Always returns a vector of size N; check info() / report().converged.
   Eigen::VectorXd solve(const Eigen::VectorXd& b);
@@ -192,6 +205,16 @@ class Solver {
   double measure_denominator(double q_norm) const;
   /// |A| of the measure (valid after compute()).
   double matrix_norm() const { return A_norm_; }
+  /// A q and A^T r, whole on every rank (A_ may hold this rank's rows only).
+  Eigen::VectorXd product(const Eigen::VectorXd& q) const;
+  Eigen::VectorXd transpose_product(const Eigen::VectorXd& r) const;
+  /// A's diagonal, whole on every rank.
+  Eigen::VectorXd whole_diagonal() const;
+  /// The global index of A_'s first row (0 unless A_ is a rank's share), and N.
+  Eigen::Index first_row() const { return first_row_; }
+  Eigen::Index unknowns() const { return n_; }
+  /// True when A_ holds only this rank's rows.
+  bool distributed() const { return A_ != nullptr && A_->rows() != n_; }
   /// The left null vector another solver computed (auto hands on its delegate's).
   static const Eigen::VectorXd& left_null_of(const Solver& s) { return s.left_null_; }
 
@@ -209,6 +232,7 @@ class Solver {
   double b0_norm_ = 0.0, b_work_norm_ = 0.0, Atb0_norm_ = 0.0, A_norm_ = 0.0;
   long rss_before_kb_ = 0;
   bool setup_ok_ = false;
+  Eigen::Index first_row_ = 0, n_ = 0;
 };
 
 /// Names of every solver, in registry order: auto, cgnr, gauss-seidel,
@@ -239,6 +263,11 @@ double normal_equations_backward_error(const SparseMatrixR& A, const Eigen::Vect
 
 /// max |a_ij - a_ji| / max |a_ij| (0 for a symmetric matrix).
 double relative_asymmetry(const SparseMatrixR& A);
+/// The same from every rank's rows (Solver::compute_rows; collective).
+double relative_asymmetry(const SparseMatrixR& rows, Eigen::Index first_row);
+/// The whole matrix on every rank from every rank's rows (collective), e.g.
+/// to check a distributed solve against a direct one.
+SparseMatrixR gather_rows(const SparseMatrixR& rows);
 /// A counts as symmetric when relative_asymmetry(A) <= kSymmetryTolerance:
 /// rounding in the assembly (products in different orders) is ~1e-16.
 inline constexpr double kSymmetryTolerance = 1e-12;
@@ -266,7 +295,9 @@ struct RowStructure {
   /// together: `auto` tries AMG on such rows (choose_solver).
   bool amg_suitable() const { return rows > 0 && zero_diagonal == 0 && outweighed == 0; }
 };
-RowStructure inspect_rows(const SparseMatrixR& A);
+/// With a rank's rows (first_row, as compute_rows): the structure of the
+/// whole matrix, counted over every rank (collective).
+RowStructure inspect_rows(const SparseMatrixR& A, Eigen::Index first_row = 0);
 
 /// Up to this many unknowns `auto` factorises: CHOLMOD solves 2D systems of
 /// this size in well under a second (0.3 s for 5 000 unknowns on a busy core).
@@ -295,7 +326,7 @@ struct SolverChoice {
 ///   otherwise                              -> a direct solver.
 /// The direct solver is cholmod for N <= direct_unknowns on one rank,
 /// petsc-mumps otherwise (when sphv has PETSc).
-SolverChoice choose_solver(const SparseMatrixR& A, const AutoPolicy& policy = {});
+SolverChoice choose_solver(const SparseMatrixR& A, const AutoPolicy& policy = {}, Eigen::Index first_row = 0);
 /// The `auto` solver with a given policy (make_solver("auto") uses the default):
 /// it runs the first candidate that converges and reports the attempts.
 std::unique_ptr<Solver> make_auto_solver(const AutoPolicy& policy, const SolverOptions& opt = {});

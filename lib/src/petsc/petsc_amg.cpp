@@ -70,17 +70,18 @@ class PetscAmg final : public PetscSolver {
  protected:
   void do_compute(const SparseMatrixR& A, SolverReport& r) override {
     if (!begin_compute(r)) return;
-    range_ = row_range(static_cast<PetscInt>(A.rows()));
-    if (!choose_signs(A, r)) return;
-    A.diagonal().cwiseAbs().maxCoeff(&pin_);
+    range_ = row_range(static_cast<PetscInt>(unknowns()));
+    const Eigen::VectorXd d = whole_diagonal();
+    if (!choose_signs(A, d, r)) return;
+    d.cwiseAbs().maxCoeff(&pin_);
     const bool cg = method_ == Method::CgHypre;
     const auto pc = [this](PC p) { set_amg(p, method_); };
-    S_ = make_matrix(local_rows(A, range_, sign_, static_cast<PetscInt>(pin_), cg));
+    S_ = make_matrix(local_rows(A, range_, sign_, static_cast<PetscInt>(pin_), cg, first_row()));
     if (cg) SPHV_PETSC(MatSetOption(S_, MAT_SYMMETRIC, PETSC_TRUE));
     const int cap = options().max_iterations > 0 ? options().max_iterations : kAmgDefaultIterations;
     ksp_ = make_ksp(S_, cg ? KSPCG : KSPFGMRES, pc, cap);
     if (cg) SPHV_PETSC(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED));
-    y_ = cg ? Eigen::VectorXd::Ones(A.rows()) : left_null_by_amg(A, r, cap);
+    y_ = cg ? Eigen::VectorXd::Ones(unknowns()) : left_null_by_amg(A, r, cap);
     r.memory_bytes = static_cast<std::size_t>(matrix_bytes(S_));
     r.memory_method = "PETSc's local matrix storage (MatGetInfo) of the pinned system; hypre's and "
                       "GAMG's hierarchies are not counted (see peak_rss_growth_bytes)";
@@ -98,14 +99,13 @@ class PetscAmg final : public PetscSolver {
 
  private:
   /// D = diag(sign a_ii) (FGMRES), or one global sign (CG: refuses otherwise).
-  bool choose_signs(const SparseMatrixR& A, SolverReport& r) {
-    const Eigen::VectorXd d = A.diagonal();
-    sign_.assign(static_cast<std::size_t>(A.rows()), 1.0);
+  bool choose_signs(const SparseMatrixR& A, const Eigen::VectorXd& d, SolverReport& r) {
+    sign_.assign(static_cast<std::size_t>(d.size()), 1.0);
     if (method_ != Method::CgHypre) {
       for (Eigen::Index i = 0; i < d.size(); ++i) sign_[static_cast<std::size_t>(i)] = d[i] < 0.0 ? -1.0 : 1.0;
       return true;
     }
-    const double asym = relative_asymmetry(A);
+    const double asym = relative_asymmetry(A, first_row());
     const bool negative = (d.array() < 0.0).all(), positive = (d.array() > 0.0).all();
     if (asym > kSymmetryTolerance || !(negative || positive)) {
       r.status = SolverStatus::InvalidInput;
@@ -124,9 +124,7 @@ class PetscAmg final : public PetscSolver {
   /// y = D z, S^T z = 0, z_k = 1, by GAMG on S' transposed (file comment).
   Eigen::VectorXd left_null_by_amg(const SparseMatrixR& A, SolverReport& r, int cap) {
     const Eigen::Index k = pin_;
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(A.rows());  // -(row k of S)^T
-    for (SparseMatrixR::InnerIterator it(A, k); it; ++it)
-      g[it.col()] = -sign_[static_cast<std::size_t>(k)] * it.value();
+    const Eigen::VectorXd g = minus_row(A, first_row(), k, sign_[static_cast<std::size_t>(k)]);  // -(row k of S)^T
     OwnedPc own;
     PC pc = nullptr;
     if (method_ == Method::FgmresGamg) {
@@ -140,7 +138,7 @@ class PetscAmg final : public PetscSolver {
     }
     OwnedKsp ksp = make_aux_ksp(S_, KSPGMRES, pc, kNullVectorBackwardError, g.norm(), cap);
     OwnedVec rhs = to_petsc(g, range_);
-    OwnedVec u = to_petsc(Eigen::VectorXd::Zero(A.rows()), range_);
+    OwnedVec u = to_petsc(Eigen::VectorXd::Zero(unknowns()), range_);
     try {
       SPHV_PETSC(KSPSolveTranspose(ksp, rhs, u));
     } catch (const Error& e) {

@@ -22,9 +22,9 @@ class PetscLsqr final : public PetscSolver {
  protected:
   void do_compute(const SparseMatrixR& A, SolverReport& r) override {
     if (!begin_compute(r)) return;
-    range_ = row_range(static_cast<PetscInt>(A.rows()));
-    A_petsc_ = make_matrix(local_rows(A, range_, {}, -1, false));
-    const int cap = detail::default_iterations(*this, A.rows(), detail::kCgnrIterationsPerUnknown);
+    range_ = row_range(static_cast<PetscInt>(unknowns()));
+    A_petsc_ = make_matrix(local_rows(A, range_, {}, -1, false, first_row()));
+    const int cap = detail::default_iterations(*this, unknowns(), detail::kCgnrIterationsPerUnknown);
     ksp_ = make_ksp(A_petsc_, KSPLSQR, [](PC pc) { SPHV_PETSC(PCSetType(pc, PCNONE)); }, cap);
     r.memory_bytes = static_cast<std::size_t>(matrix_bytes(A_petsc_));
     r.memory_method = "PETSc's local copy of A (MatGetInfo); LSQR's work vectors not counted";

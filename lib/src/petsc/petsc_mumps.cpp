@@ -32,9 +32,9 @@ class PetscMumps final : public PetscSolver {
  protected:
   void do_compute(const SparseMatrixR& A, SolverReport& r) override {
     if (!begin_compute(r)) return;
-    range_ = row_range(static_cast<PetscInt>(A.rows()));
-    A.diagonal().cwiseAbs().maxCoeff(&pin_);
-    Ap_ = make_matrix(local_rows(A, range_, {}, static_cast<PetscInt>(pin_), false));
+    range_ = row_range(static_cast<PetscInt>(unknowns()));
+    whole_diagonal().cwiseAbs().maxCoeff(&pin_);
+    Ap_ = make_matrix(local_rows(A, range_, {}, static_cast<PetscInt>(pin_), false, first_row()));
     ksp_ = make_ksp(Ap_, KSPPREONLY, [](PC pc) {
       SPHV_PETSC(PCSetType(pc, PCLU));
       SPHV_PETSC(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
@@ -62,7 +62,6 @@ class PetscMumps final : public PetscSolver {
   Eigen::VectorXd left_null(const SparseMatrixR&) override { return y_; }
 
   Outcome do_solve(const Eigen::VectorXd& b, Eigen::VectorXd& q, SolverReport& rep) override {
-    const SparseMatrixR& A = *A_;
     detail::Refinement how;
     how.correction = [&](const Eigen::VectorXd& res) {
       Eigen::VectorXd rhs = res;
@@ -75,7 +74,8 @@ class PetscMumps final : public PetscSolver {
     };
     how.record = [&](const Eigen::VectorXd& x) { return record(x, rep); };
     how.tolerance = options().tolerance;
-    const detail::RefinementResult res = detail::refine(A, b, q, how);
+    const detail::RefinementResult res =
+        detail::refine([this](const Eigen::VectorXd& x) { return product(x); }, b, q, how);
     Outcome out;
     out.iterations = res.steps;
     out.backend_reason = "MUMPS INFOG(1) = 0";
@@ -92,13 +92,10 @@ class PetscMumps final : public PetscSolver {
 
  private:
   Eigen::VectorXd left_null_by_transpose(const SparseMatrixR& A) {
-    // c = -(row k of A), c_k = 0. With rows distributed, this is
-    // -A^T e_k by MatMultTranspose; today every rank holds row k.
-    Eigen::VectorXd c = Eigen::VectorXd::Zero(A.rows());
-    for (SparseMatrixR::InnerIterator it(A, pin_); it; ++it) c[it.col()] = -it.value();
+    Eigen::VectorXd c = minus_row(A, first_row(), pin_, 1.0);  // -(row k of A)^T, c_k = 0
     c[pin_] = 0.0;
     OwnedVec cv = to_petsc(c, range_);
-    OwnedVec z = to_petsc(Eigen::VectorXd::Zero(A.rows()), range_);
+    OwnedVec z = to_petsc(Eigen::VectorXd::Zero(unknowns()), range_);
     {
       OptionsDb::Active active(*options_db_);
       try {

@@ -23,6 +23,7 @@
 // verification/fuzz/lsan.supp, event_base_loop.)
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
@@ -160,6 +161,83 @@ std::vector<std::string> gather_to_rank0(const std::string& text) {
   for (std::size_t r = 0; r < sizes.size(); ++r)
     out.push_back(all.substr(static_cast<std::size_t>(offsets[r]), static_cast<std::size_t>(sizes[r])));
   return out;
+}
+
+namespace {
+
+/// The communicator of the collectives below; false on one process without MPI.
+bool collective_comm(MPI_Comm* comm) {
+  int up = 0, down = 0;
+  MPI_Initialized(&up);
+  MPI_Finalized(&down);
+  if (!up || down) return false;
+  *comm = PetscInitializeCalled ? PETSC_COMM_WORLD : MPI_COMM_WORLD;
+  int size = 1;
+  MPI_Comm_size(*comm, &size);
+  return size > 1;
+}
+
+int mpi_count(std::size_t n, const char* what) {
+  if (n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw std::length_error(std::string(what) + ": more than 2^31 entries on one rank (MPI counts are int)");
+  return static_cast<int>(n);
+}
+
+template <class T>
+std::vector<T> allgather_any(std::span<const T> mine, MPI_Datatype type) {
+  MPI_Comm comm = MPI_COMM_NULL;
+  if (!collective_comm(&comm)) return {mine.begin(), mine.end()};
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  const int n = mpi_count(mine.size(), "allgather");
+  std::vector<int> counts(static_cast<std::size_t>(size)), offsets(static_cast<std::size_t>(size), 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    offsets[r] = mpi_count(total, "allgather");
+    total += static_cast<std::size_t>(counts[r]);
+  }
+  std::vector<T> all(total);
+  MPI_Allgatherv(mine.data(), n, type, all.data(), counts.data(), offsets.data(), type, comm);
+  return all;
+}
+
+}  // namespace
+
+RowBlock parallel_row_block(std::size_t n) {
+  const auto rank = static_cast<std::size_t>(parallel_rank());
+  const auto size = static_cast<std::size_t>(parallel_size());
+  RowBlock b;
+  b.global = n;
+  b.count = n / size + (rank < n % size ? 1 : 0);
+  b.first = rank * (n / size) + std::min(rank, n % size);
+  return b;
+}
+
+std::vector<double> allgather(std::span<const double> mine) { return allgather_any(mine, MPI_DOUBLE); }
+std::vector<int> allgather(std::span<const int> mine) { return allgather_any(mine, MPI_INT); }
+
+void sum_over_ranks(std::span<double> values) {
+  MPI_Comm comm = MPI_COMM_NULL;
+  if (!collective_comm(&comm)) return;
+  // A reduction to rank 0 and a broadcast, not MPI_Allreduce: the standard
+  // does not promise that every rank of an allreduce gets the same bits, and
+  // the solvers' verdicts must be the same on every rank.
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  const int n = mpi_count(values.size(), "sum_over_ranks");
+  std::vector<double> total(rank == 0 ? values.size() : 0u);
+  MPI_Reduce(values.data(), total.data(), n, MPI_DOUBLE, MPI_SUM, 0, comm);
+  if (rank == 0) std::copy(total.begin(), total.end(), values.begin());
+  MPI_Bcast(values.data(), n, MPI_DOUBLE, 0, comm);
+}
+
+double max_over_ranks(double x) {
+  MPI_Comm comm = MPI_COMM_NULL;
+  if (!collective_comm(&comm)) return x;
+  double m = x;
+  MPI_Allreduce(&x, &m, 1, MPI_DOUBLE, MPI_MAX, comm);  // a maximum is exact on every rank
+  return m;
 }
 
 struct SharedCounter::Impl {

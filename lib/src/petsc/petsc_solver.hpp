@@ -40,6 +40,9 @@ PetscErrorCode aux_backward_error_test(KSP ksp, PetscInt it, PetscReal rnorm, KS
                                        void* ctx);
 
 class PetscSolver : public Solver {
+ public:
+  bool accepts_row_blocks() const override { return true; }
+
  protected:
   /// PETSc up, the options string parsed; false (and r set to InvalidInput)
   /// when PETSc cannot parse the options.

@@ -3,7 +3,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <string_view>
+
+#include "../solver_impl.hpp"
+#include "sphv/parallel.hpp"
 
 #ifdef SPHV_LEAK_SANITIZER
 #include <sanitizer/lsan_interface.h>
@@ -38,7 +42,11 @@ RowRange row_range(PetscInt n) {
 }
 
 LocalRows local_rows(const SparseMatrixR& A, const RowRange& range, const std::vector<double>& row_scale,
-                     PetscInt pin, bool drop_pinned_column) {
+                     PetscInt pin, bool drop_pinned_column, Eigen::Index a_first) {
+  if (a_first > range.first || a_first + A.rows() < range.first + range.local)
+    throw Error("local_rows: the matrix holds rows [" + std::to_string(a_first) + ", " +
+                std::to_string(a_first + A.rows()) + "), not this rank's [" + std::to_string(range.first) +
+                ", " + std::to_string(range.first + range.local) + ")");
   LocalRows L;
   L.range = range;
   L.row_starts.reserve(static_cast<std::size_t>(range.local) + 1);
@@ -49,7 +57,7 @@ LocalRows local_rows(const SparseMatrixR& A, const RowRange& range, const std::v
       L.values.push_back(1.0);
     } else {
       const double s = row_scale.empty() ? 1.0 : row_scale[static_cast<std::size_t>(i)];
-      for (SparseMatrixR::InnerIterator it(A, i); it; ++it) {
+      for (SparseMatrixR::InnerIterator it(A, i - a_first); it; ++it) {
         if (drop_pinned_column && it.col() == pin) continue;
         L.columns.push_back(static_cast<PetscInt>(it.col()));
         L.values.push_back(s * it.value());
@@ -58,6 +66,15 @@ LocalRows local_rows(const SparseMatrixR& A, const RowRange& range, const std::v
     L.row_starts.push_back(static_cast<PetscInt>(L.columns.size()));
   }
   return L;
+}
+
+Eigen::VectorXd minus_row(const SparseMatrixR& A, Eigen::Index a_first, Eigen::Index k, double scale) {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(A.cols());
+  if (k >= a_first && k < a_first + A.rows())
+    for (SparseMatrixR::InnerIterator it(A, k - a_first); it; ++it) g[it.col()] = -scale * it.value();
+  // Held by one rank when A is distributed, by all when it is whole.
+  if (A.rows() != A.cols()) sum_over_ranks(std::span<double>(g.data(), static_cast<std::size_t>(g.size())));
+  return g;
 }
 
 OwnedMat make_matrix(const LocalRows& rows) {
@@ -153,3 +170,29 @@ double matrix_bytes(Mat m) {
 }
 
 }  // namespace sphv::petsc
+
+namespace sphv {
+
+double detail::distributed_relative_asymmetry(const SparseMatrixR& rows, Eigen::Index first_row) {
+  using namespace petsc;
+  ensure_initialized();
+  const RowRange range = row_range(static_cast<PetscInt>(rows.cols()));
+  OwnedMat M = make_matrix(local_rows(rows, range, {}, -1, false, first_row));
+  OwnedMat T;
+  SPHV_PETSC(MatTranspose(M, MAT_INITIAL_MATRIX, T.out()));
+  SPHV_PETSC(MatAXPY(T, -1.0, M, DIFFERENT_NONZERO_PATTERN));  // T = A^T - A
+  double scale = 0.0, asym = 0.0;
+  for (Eigen::Index e = 0; e < rows.nonZeros(); ++e) scale = std::max(scale, std::abs(rows.valuePtr()[e]));
+  for (PetscInt i = range.first; i < range.first + range.local; ++i) {
+    PetscInt n = 0;
+    const PetscScalar* v = nullptr;
+    SPHV_PETSC(MatGetRow(T, i, &n, nullptr, &v));
+    for (PetscInt e = 0; e < n; ++e) asym = std::max(asym, std::abs(v[e]));
+    SPHV_PETSC(MatRestoreRow(T, i, &n, nullptr, &v));
+  }
+  scale = max_over_ranks(scale);
+  asym = max_over_ranks(asym);
+  return scale > 0.0 ? asym / scale : 0.0;
+}
+
+}  // namespace sphv

@@ -4,13 +4,13 @@
 // PETSc's (docs/method.md §8).
 //
 // Row distribution. Rank r owns rows [first, first + local) of every matrix
-// and vector (PETSc's contiguous split, row_range()). A matrix reaches PETSc
-// as LocalRows: the CSR of the rank's own rows with global column indices.
-// Today every rank holds the whole matrix and slices its rows out
-// (local_rows()); a distributed assembly will build LocalRows directly, and
-// everything downstream of make_matrix() already works on local rows only.
-// Vectors cross the seam whole (to_petsc / gather): the base class's checks
-// still need the full q on every rank.
+// and vector (PETSc's contiguous split, row_range(), which is
+// parallel_row_block()). A matrix reaches PETSc as LocalRows: the CSR of the
+// rank's own rows with global column indices, taken by local_rows() from
+// what the solver was given: the whole matrix, or (Solver::compute_rows,
+// the distributed assembly) the rank's rows alone. Vectors cross the seam
+// whole (to_petsc / gather): the base class's checks need the whole q on
+// every rank.
 #include <petscksp.h>
 
 // Built with AddressSanitizer (gcc's macro, clang's feature): its
@@ -119,9 +119,13 @@ struct LocalRows {
 /// Rows of A that this rank owns, each multiplied by row_scale[i] (empty:
 /// 1); `pin` >= 0 replaces that row by the identity row (docs/method.md §8),
 /// and with drop_pinned_column also removes column `pin` from every row (the
-/// symmetric pinning of CG; valid because q_pin = 0).
+/// symmetric pinning of CG; valid because q_pin = 0). A's row 0 is global
+/// row a_first: 0 for the whole matrix, range.first for the rank's rows.
 LocalRows local_rows(const SparseMatrixR& A, const RowRange& range, const std::vector<double>& row_scale,
-                     PetscInt pin, bool drop_pinned_column);
+                     PetscInt pin, bool drop_pinned_column, Eigen::Index a_first);
+/// -scale (row k of A)^T as a whole vector on every rank (the right-hand
+/// side of the left null vector's solves); its owner sends it.
+Eigen::VectorXd minus_row(const SparseMatrixR& A, Eigen::Index a_first, Eigen::Index k, double scale);
 /// An AIJ matrix (SeqAIJ on one rank, MPIAIJ on several) from local rows.
 OwnedMat make_matrix(const LocalRows& rows);
 

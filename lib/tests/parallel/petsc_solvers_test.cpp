@@ -150,6 +150,100 @@ TEST(PetscSolvers, AutoFallsBackToADirectSolverWhenAmgFails) {
   EXPECT_LE(relative_error(q, s), kAgreement);
 }
 
+/// This rank's rows of A (parallel_row_block), as the distributed assembly
+/// hands them to Solver::compute_rows.
+SparseMatrixR share_of(const SparseMatrixR& A, Eigen::Index* first) {
+  const RowBlock b = parallel_row_block(static_cast<std::size_t>(A.rows()));
+  *first = static_cast<Eigen::Index>(b.first);
+  return A.middleRows(*first, static_cast<Eigen::Index>(b.count));
+}
+
+/// Distributed rows (Solver::compute_rows) give every PETSc solver and auto
+/// the answer of the whole matrix: the same q to rounding (the base class's
+/// products and norms are reduced over the ranks in a different order), the
+/// same verdict, and the reference's q to kAgreement.
+TEST(DistributedRows, EverySolverGivesTheWholeMatrixsAnswer) {
+  const Case cases[] = {
+      {"petsc-gmres-hypre", "periodic-jittered/brookshaw"}, {"petsc-gmres-gamg", "consistent/periodic"},
+      {"petsc-cg-hypre", "periodic/brookshaw"},             {"petsc-mumps", "thesis/difference"},
+      {"petsc-mumps", "jittered-3d/brookshaw"},             {"petsc-lsqr", "consistent/periodic"},
+      {"auto", "thesis/difference"},                        {"auto", "periodic-jittered/brookshaw"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(std::string(c.solver) + " on " + c.system + " with " + std::to_string(parallel_size()) + " ranks");
+    const test::System& s = test::test_system(c.system);
+    Eigen::Index first = 0;
+    const SparseMatrixR rows = share_of(s.A, &first);
+    auto whole = make_solver(c.solver), shared = make_solver(c.solver);
+    EXPECT_TRUE(shared->accepts_row_blocks());
+    whole->compute(s.A);
+    shared->compute_rows(rows, first);
+    const Eigen::VectorXd qw = whole->solve(s.b), qs = shared->solve(s.b);
+    const SolverReport& r = shared->report();
+    EXPECT_TRUE(r.converged) << r.message;
+    EXPECT_EQ(r.solver, whole->report().solver);
+    EXPECT_LE(r.measured, kDefaultSolverTolerance);
+    EXPECT_NEAR(r.matrix_norm, whole->report().matrix_norm, 1e-14 * whole->report().matrix_norm);
+    EXPECT_NEAR(r.residual, whole->report().residual, 1e-9 * whole->report().residual);
+    EXPECT_LE(relative_error(qs, s), kAgreement);
+    EXPECT_LE((qs - qw).norm(), 1e-8 * qw.norm());
+    EXPECT_TRUE(same_on_every_rank(qs));
+  }
+}
+
+/// A solver that needs the whole matrix refuses a rank's share (one rank's
+/// share is the whole matrix, which it solves), and a block that is not the
+/// rank's share is an error.
+TEST(DistributedRows, SolversThatNeedTheWholeMatrixRefuseAShare) {
+  const test::System& s = test::test_system("periodic/brookshaw");
+  Eigen::Index first = 0;
+  const SparseMatrixR rows = share_of(s.A, &first);
+  for (const char* name : {"cholmod", "spqr", "cgnr", "gmres"}) {
+    SCOPED_TRACE(name);
+    auto solver = make_solver(name);
+    EXPECT_FALSE(solver->accepts_row_blocks());
+    solver->compute_rows(rows, first);
+    solver->solve(s.b);
+    if (parallel_size() == 1) {
+      EXPECT_TRUE(solver->report().converged) << solver->report().message;
+    } else {
+      EXPECT_EQ(solver->info(), SolverStatus::InvalidInput);
+      EXPECT_NE(solver->report().message.find("needs the whole matrix"), std::string::npos)
+          << solver->report().message;
+    }
+  }
+  if (parallel_size() > 1) {
+    auto solver = make_solver("petsc-mumps");
+    EXPECT_THROW(solver->compute_rows(s.A.middleRows(0, 3), 0), std::invalid_argument);
+  }
+}
+
+/// What auto and petsc-cg-hypre read from the rows, counted over the ranks,
+/// is what they read from the whole matrix: the same counts, the largest
+/// same-sign ratio and asymmetry (maxima: exact), and gather_rows gives back
+/// the whole matrix entry for entry.
+TEST(DistributedRows, RowStructureAndGatherAreTheWholeMatrixs) {
+  for (const char* name : {"thesis/difference", "periodic/brookshaw", "periodic-jittered/brookshaw",
+                           "periodic/difference", "jittered-3d/brookshaw"}) {
+    SCOPED_TRACE(name);
+    const test::System& s = test::test_system(name);
+    Eigen::Index first = 0;
+    const SparseMatrixR rows = share_of(s.A, &first);
+    const RowStructure w = inspect_rows(s.A), d = inspect_rows(rows, first);
+    EXPECT_EQ(d.rows, w.rows);
+    EXPECT_EQ(d.zero_diagonal, w.zero_diagonal);
+    EXPECT_EQ(d.mixed_sign, w.mixed_sign);
+    EXPECT_EQ(d.outweighed, w.outweighed);
+    EXPECT_EQ(d.same_sign_ratio, w.same_sign_ratio);
+    EXPECT_EQ(d.symmetric, w.symmetric);
+    EXPECT_EQ(relative_asymmetry(rows, first), relative_asymmetry(s.A));
+    const SparseMatrixR g = gather_rows(rows);
+    ASSERT_EQ(g.rows(), s.A.rows());
+    ASSERT_EQ(g.nonZeros(), s.A.nonZeros());
+    EXPECT_EQ((g - s.A).norm(), 0.0);
+  }
+}
+
 /// The seam for distributed assembly (petsc_util.hpp): each rank's rows, as
 /// LocalRows, make a PETSc matrix whose product is Eigen's.
 TEST(PetscRows, LocalRowsMakeTheSameMatrix) {
@@ -160,7 +254,7 @@ TEST(PetscRows, LocalRowsMakeTheSameMatrix) {
   PetscInt total = 0;
   MPI_Allreduce(&range.local, &total, 1, MPIU_INT, MPI_SUM, PETSC_COMM_WORLD);
   EXPECT_EQ(total, n);
-  const petsc::OwnedMat M = petsc::make_matrix(petsc::local_rows(s.A, range, {}, -1, false));
+  const petsc::OwnedMat M = petsc::make_matrix(petsc::local_rows(s.A, range, {}, -1, false, 0));
   const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
   petsc::OwnedVec xv = petsc::to_petsc(x, range), yv = petsc::to_petsc(Eigen::VectorXd::Zero(n), range);
   ASSERT_EQ(MatMult(M, xv, yv), 0);
