@@ -36,6 +36,7 @@
 // On the thesis's band rows (a third with a zero diagonal) BoomerAMG returns
 // NaN at setup and GAMG breaks down: the status is then numerical-issue with
 // PETSc's KSPConvergedReason in backend_reason, never success.
+#include <algorithm>
 #include <cmath>
 
 #include "petsc_solver.hpp"
@@ -43,12 +44,22 @@
 namespace sphv::petsc {
 namespace {
 
-/// Backward error of the left null vector's solve (make_aux_ksp):
-/// its error becomes an inconsistency of b', which the main solve's backward
-/// error then shows (the report never hides it). Until 0.2.0 this was a
-/// relative residual of 1e-14, which BoomerAMG + FGMRES cannot reach at
-/// N = 10^6 (|S^T| |z| >> 1: the round-off floor): the setup never ended.
-constexpr double kNullVectorBackwardError = 1e-15;
+/// Backward error of the left null vector's solve (make_aux_ksp): a tenth
+/// of the main solve's tolerance, and never below 1e-15.
+/// Why it may be that loose: y's error becomes an inconsistency of b', a
+/// floor under the main residual |A q - b'|. Both y's error (relative to
+/// |y|, from its backward error) and the main measure's denominator
+/// |A| |q| + |b'| (relative to |b'|) grow with cond(A), so a backward error
+/// of y below the main tolerance keeps the floor below the main target; the
+/// tenth is a margin. Should it not, the main solve cannot converge and says
+/// so (the report never hides it), and the direct check measures q. At
+/// 2D 99 856 (mirror, 0.1 jitter) y took 28 iterations at 1e-15 and 23 at
+/// 1e-13, and q stayed 4.4e-10 from cholmod's.
+/// The floor: 0.2.0's relative residual of 1e-14 could not be reached by
+/// BoomerAMG + FGMRES at N = 10^6 (|S^T| |z| >> 1: the round-off floor) and
+/// the setup never ended; 1e-15 as a backward error is reached at 10^7.
+constexpr double kNullVectorToleranceFraction = 0.1;
+constexpr double kNullVectorFloor = 1e-15;
 
 enum class Method { FgmresHypre, FgmresGamg, CgHypre };
 
@@ -136,7 +147,8 @@ class PetscAmg final : public PetscSolver {
       SPHV_PETSC(PCSetUp(own));
       pc = own;
     }
-    OwnedKsp ksp = make_aux_ksp(S_, KSPGMRES, pc, kNullVectorBackwardError, g.norm(), cap);
+    const double tol = std::max(kNullVectorFloor, kNullVectorToleranceFraction * options().tolerance);
+    OwnedKsp ksp = make_aux_ksp(S_, KSPGMRES, pc, tol, g.norm(), cap);
     OwnedVec rhs = to_petsc(g, range_);
     OwnedVec u = to_petsc(Eigen::VectorXd::Zero(unknowns()), range_);
     try {
@@ -153,7 +165,7 @@ class PetscAmg final : public PetscSolver {
       r.backend_reason = reason_name(reason);
       const std::string why =
           reason == KSP_DIVERGED_ITS
-              ? " (it did not reach its backward error " + detail::sci(kNullVectorBackwardError) + " in " +
+              ? " (it did not reach its backward error " + detail::sci(tol) + " in " +
                     std::to_string(cap) + " iterations)"
               : " (AMG needs M-matrix-like rows; the thesis's band rows have zero diagonals)";
       throw Error(std::string(name_) + ": the left null vector's solve (A^T y = 0, GAMG " +
