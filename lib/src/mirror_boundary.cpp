@@ -214,18 +214,23 @@ template <int D>
 ProjectionSystem assemble_mirrored_projection(const ProjectionScheme& scheme,
                                               const Discretization<D>& d,
                                               std::span<const Vec<D>> w, const MirrorMap& map) {
-  return assemble_mirrored_projection(scheme, d, w, map, 0, map.unknowns());
+  const RowSelection fluid_rows{std::span<const Index>(map.fluid)};
+  ProjectionSystem rows = assemble_projection(scheme, d, w, fluid_rows);
+  return {fold_mirror_columns(rows.A, map), std::move(rows.b)};
 }
 
 template <int D>
 ProjectionSystem assemble_mirrored_projection(const ProjectionScheme& scheme,
                                               const Discretization<D>& d, std::span<const Vec<D>> w,
-                                              const MirrorMap& map, std::size_t first, std::size_t count) {
-  if (first > map.unknowns() || count > map.unknowns() - first)
-    throw std::invalid_argument("assemble_mirrored_projection: unknowns [" + std::to_string(first) + ", " +
-                                std::to_string(first + count) + ") of " + std::to_string(map.unknowns()));
-  const RowSelection fluid_rows{std::span<const Index>(map.fluid).subspan(first, count)};
-  ProjectionSystem rows = assemble_projection(scheme, d, w, fluid_rows);
+                                              const MirrorMap& map, std::span<const Index> unknowns) {
+  std::vector<Index> particles(unknowns.size());
+  for (std::size_t r = 0; r < unknowns.size(); ++r) {
+    if (unknowns[r] >= map.unknowns())
+      throw std::invalid_argument("assemble_mirrored_projection: unknown " + std::to_string(unknowns[r]) +
+                                  " of " + std::to_string(map.unknowns()));
+    particles[r] = map.fluid[unknowns[r]];
+  }
+  ProjectionSystem rows = assemble_projection(scheme, d, w, RowSelection(std::span<const Index>(particles)));
   return {fold_mirror_columns(rows.A, map), std::move(rows.b)};
 }
 
@@ -238,7 +243,7 @@ ProjectionSystem assemble_mirrored_projection(const ProjectionScheme& scheme,
   template ProjectionSystem assemble_mirrored_projection<D>(const ProjectionScheme&,             \
                                                             const Discretization<D>&,            \
                                                             std::span<const Vec<D>>,             \
-                                                            const MirrorMap&, std::size_t, std::size_t);
+                                                            const MirrorMap&, std::span<const Index>);
 SPHV_INSTANTIATE(2)
 SPHV_INSTANTIATE(3)
 #undef SPHV_INSTANTIATE

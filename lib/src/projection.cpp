@@ -1,8 +1,10 @@
 // Assembly of the projection system and the whole projection (docs/method.md §4).
 #include "sphv/projection.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -12,6 +14,7 @@
 #include "sphv/operators.hpp"
 #include "sphv/parallel.hpp"
 #include "sphv/particle_io.hpp"
+#include "sphv/spatial_order.hpp"
 
 namespace sphv {
 
@@ -250,13 +253,15 @@ Eigen::VectorXd without_fluid_mean(const ParticleSet<D>& ps, const Eigen::Vector
 }
 
 /// The solver's q (fluid mean removed) against a direct least-squares
-/// solution of the same system (ProjectionOptions::direct_check).
+/// solution of the same system (ProjectionOptions::direct_check). q is in
+/// unknown order; whole() gives the whole system in unknown order (gathered
+/// from the ranks only when the check runs).
 template <int D>
-DirectComparison compare_with_direct(const ParticleSet<D>& ps, const ProjectionSystem& sys,
+DirectComparison compare_with_direct(const ParticleSet<D>& ps, std::size_t n,
+                                     const std::function<const ProjectionSystem&()>& whole,
                                      const Eigen::VectorXd& q, const ProjectionOptions& opt,
                                      const std::string& solver_used) {
   DirectComparison c;
-  const auto n = static_cast<std::size_t>(sys.A.cols());
   const bool direct = is_direct_solver(solver_used);
   if (opt.direct_check == DirectCheck::Never) {
     c.skipped_why = "not requested";
@@ -274,9 +279,8 @@ DirectComparison compare_with_direct(const ParticleSet<D>& ps, const ProjectionS
   c.reference = solver_used == "cholmod" ? "spqr" : "cholmod";
   SolverOptions so;  // the reference's own default tolerance
   auto ref = make_solver(c.reference, so);
-  const bool whole = sys.A.rows() == sys.A.cols();
-  const SparseMatrixR gathered = whole ? SparseMatrixR() : gather_rows(sys.A);  // every rank's rows
-  ref->compute(whole ? sys.A : gathered);
+  const ProjectionSystem& sys = whole();
+  ref->compute(sys.A);
   const Eigen::VectorXd qd = without_fluid_mean(ps, ref->solve(sys.b));
   c.reference_converged = ref->report().converged;
   c.seconds = ref->report().setup_seconds + ref->report().solve_seconds;
@@ -288,17 +292,68 @@ DirectComparison compare_with_direct(const ParticleSet<D>& ps, const ProjectionS
   return c;
 }
 
+/// The solver's numbering of the unknowns on several ranks: the unknowns in
+/// spatial order (spatial_order.hpp), so that each rank's contiguous block
+/// is a compact region whatever the particles' order. On one rank (or when
+/// not distributing) it is the identity and `order` is empty.
+struct Numbering {
+  std::vector<std::size_t> order;   ///< position p -> unknown k
+  std::vector<std::size_t> position;  ///< unknown k -> position p
+  bool identity() const { return order.empty(); }
+};
+
+/// `A` with row r taken from row row_from[r] (empty: r) and column c renamed
+/// column_to[c], each row's entries sorted by their new column. The values
+/// are moved, never recomputed: renumbering there and back gives A bit for bit.
+SparseMatrixR renumbered(const SparseMatrixR& A, std::span<const std::size_t> row_from,
+                         std::span<const std::size_t> column_to) {
+  const Eigen::Index m = A.rows();
+  SparseMatrixR out(m, A.cols());
+  out.resizeNonZeros(A.nonZeros());
+  SI* outer = out.outerIndexPtr();
+  outer[0] = 0;
+  auto from = [&](Eigen::Index r) { return row_from.empty() ? r : static_cast<Eigen::Index>(row_from[static_cast<std::size_t>(r)]); };
+  for (Eigen::Index r = 0; r < m; ++r) {
+    const Eigen::Index o = from(r);
+    outer[r + 1] = outer[r] + (A.outerIndexPtr()[o + 1] - A.outerIndexPtr()[o]);
+  }
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index r = 0; r < m; ++r) {
+    const Eigen::Index o = from(r);
+    std::vector<std::pair<SI, double>> row;
+    for (SparseMatrixR::InnerIterator it(A, o); it; ++it)
+      row.emplace_back(static_cast<SI>(column_to[static_cast<std::size_t>(it.col())]), it.value());
+    std::sort(row.begin(), row.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t e = 0; e < row.size(); ++e) {
+      out.innerIndexPtr()[outer[r] + static_cast<SI>(e)] = row[e].first;
+      out.valuePtr()[outer[r] + static_cast<SI>(e)] = row[e].second;
+    }
+  }
+  return out;
+}
+
+/// The whole system in unknown order from the ranks' rows in the solver's
+/// numbering: what one rank assembles, entry for entry.
+ProjectionSystem whole_in_unknown_order(const ProjectionSystem& sys, const Numbering& num) {
+  const SparseMatrixR gathered = gather_rows(sys.A);
+  if (num.identity()) return {gathered, sys.b};
+  ProjectionSystem whole{renumbered(gathered, num.position, num.order), Eigen::VectorXd(sys.b.size())};
+  for (std::size_t k = 0; k < num.position.size(); ++k)
+    whole.b[static_cast<Eigen::Index>(k)] = sys.b[static_cast<Eigen::Index>(num.position[k])];
+  return whole;
+}
+
 /// The system of the chosen boundary treatment (ProjectionOptions::boundary)
-/// for the scheme's rows, all of them or (distribute) this rank's share
-/// with b gathered whole; fills the result's unknowns, sizes and mirror
-/// counts (res.assembly_ranks > 1 when distributed), and returns the global
-/// index of the first row.
+/// for the scheme's rows: all of them in unknown order, or (distribute, on
+/// several ranks) this rank's block of the spatial numbering `num`, with b
+/// gathered whole in that numbering. Fills the result's unknowns, sizes and
+/// mirror counts (res.assembly_ranks > 1 when distributed); returns the
+/// solver's index of the first row.
 template <int D>
 std::size_t assemble_for_boundary(const ProjectionScheme& scheme, const Discretization<D>& d,
                                   std::span<const Vec<D>> w, const ProjectionOptions& opt, bool distribute,
                                   std::optional<MirrorMap>& mirror, ProjectionResult<D>& res,
-                                  ProjectionSystem& sys) {
-  RowBlock block;
+                                  ProjectionSystem& sys, Numbering& num) {
   if (opt.boundary == BoundaryTreatment::Mirror) {
     if (opt.mirror_points.empty() && d.ps.count(Kind::Boundary) > 0)
       throw std::invalid_argument(
@@ -306,29 +361,46 @@ std::size_t assemble_for_boundary(const ProjectionScheme& scheme, const Discreti
           "(ProjectionOptions::mirror_points: mirror_points_of(layout) or "
           "mirror_points_from_normals(particles, box))");
     mirror = build_mirror_map(d, std::span<const double>(opt.mirror_points));
-    const std::size_t n = mirror->unknowns();
-    distribute = distribute && n >= static_cast<std::size_t>(parallel_size());  // every rank a row
-    block = distribute ? parallel_row_block(n) : RowBlock{0, n, n};
-    sys = assemble_mirrored_projection(scheme, d, w, *mirror, block.first, block.count);
     res.unknowns.assign(mirror->fluid.begin(), mirror->fluid.end());
     res.mirror_copies = mirror->copies;
     res.mirror_shepard = mirror->shepard_fallbacks;
   } else {
-    const std::size_t n = d.ps.size();
-    distribute = distribute && n >= static_cast<std::size_t>(parallel_size());
-    block = distribute ? parallel_row_block(n) : RowBlock{0, n, n};
-    std::vector<Index> mine(block.count);
-    for (std::size_t k = 0; k < block.count; ++k) mine[k] = static_cast<Index>(block.first + k);
-    sys = assemble_projection(scheme, d, w, block.whole() ? RowSelection{} : RowSelection(mine));
-    res.unknowns.resize(n);
-    for (std::size_t i = 0; i < n; ++i) res.unknowns[i] = i;  // every particle
+    res.unknowns.resize(d.ps.size());
+    for (std::size_t i = 0; i < res.unknowns.size(); ++i) res.unknowns[i] = i;  // every particle
   }
-  res.rows = block.global;
+  const std::size_t n = res.unknowns.size();
+  distribute = distribute && n >= static_cast<std::size_t>(parallel_size());  // every rank a row
+  const RowBlock block = distribute ? parallel_row_block(n) : RowBlock{0, n, n};
+  std::vector<Index> mine;  // this rank's unknowns, in the solver's order
+  if (distribute) {
+    std::vector<Vec<D>> at(n);
+    for (std::size_t k = 0; k < n; ++k) at[k] = d.ps.x[res.unknowns[k]];
+    num.order = spatial_order(std::span<const Vec<D>>(at), d.W.h());
+    num.position.resize(n);
+    for (std::size_t p = 0; p < n; ++p) num.position[num.order[p]] = p;
+    for (std::size_t p = block.first; p < block.first + block.count; ++p)
+      mine.push_back(static_cast<Index>(num.order[p]));
+  }
+  if (mirror)
+    sys = distribute ? assemble_mirrored_projection(scheme, d, w, *mirror, std::span<const Index>(mine))
+                     : assemble_mirrored_projection(scheme, d, w, *mirror);
+  else  // the band: unknown k is particle k
+    sys = assemble_projection(scheme, d, w, distribute ? RowSelection(mine) : RowSelection{});
+  res.rows = n;
   res.local_rows = block.count;
   double nonzeros = static_cast<double>(sys.A.nonZeros());
   if (distribute) {
+    sys.A = renumbered(sys.A, {}, num.position);
     res.assembly_ranks = parallel_size();
-    sum_over_ranks(std::span<double>(&nonzeros, 1));
+    double off_rank = 0.0;  // entries coupling to another rank's unknowns
+    for (Eigen::Index e = 0; e < sys.A.nonZeros(); ++e) {
+      const auto c = static_cast<std::size_t>(sys.A.innerIndexPtr()[e]);
+      off_rank += c < block.first || c >= block.first + block.count ? 1.0 : 0.0;
+    }
+    double counts[] = {nonzeros, off_rank};
+    sum_over_ranks(counts);
+    nonzeros = counts[0];
+    res.off_rank_fraction = counts[0] > 0.0 ? counts[1] / counts[0] : 0.0;
     const std::vector<double> b = allgather(std::span<const double>(sys.b.data(), static_cast<std::size_t>(sys.b.size())));
     sys.b = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
   }
@@ -364,14 +436,27 @@ ProjectionResult<D> project(const Discretization<D>& d, std::span<const Vec<D>> 
   res.boundary = opt.boundary;
   std::optional<MirrorMap> mirror;
   ProjectionSystem sys;
+  Numbering num;
   const bool may_distribute = parallel_size() > 1 && solver.accepts_row_blocks();
-  const std::size_t first = assemble_for_boundary(scheme, d, w, opt, may_distribute, mirror, res, sys);
+  const std::size_t first = assemble_for_boundary(scheme, d, w, opt, may_distribute, mirror, res, sys, num);
   res.assembly_seconds = seconds_since(t0);
 
   solver.compute_rows(sys.A, static_cast<Eigen::Index>(first));
-  const Eigen::VectorXd qv = solver.solve(sys.b);
+  Eigen::VectorXd qv = solver.solve(sys.b);
   res.report = solver.report();
-  res.direct_check = compare_with_direct(d.ps, sys, qv, opt, res.report.solver);
+  if (!num.identity()) {  // back to unknown order
+    const Eigen::VectorXd qp = qv;
+    for (std::size_t k = 0; k < num.position.size(); ++k)
+      qv[static_cast<Eigen::Index>(k)] = qp[static_cast<Eigen::Index>(num.position[k])];
+  }
+  std::optional<ProjectionSystem> gathered;
+  const auto whole = [&]() -> const ProjectionSystem& {
+    if (res.assembly_ranks == 1) return sys;
+    if (!gathered) gathered = whole_in_unknown_order(sys, num);
+    return *gathered;
+  };
+  res.direct_check = compare_with_direct(d.ps, res.rows, std::function<const ProjectionSystem&()>(whole), qv,
+                                         opt, res.report.solver);
 
   const std::size_t n = d.ps.size();
   if (mirror)
@@ -384,10 +469,7 @@ ProjectionResult<D> project(const Discretization<D>& d, std::span<const Vec<D>> 
   for (std::size_t i = 0; i < n; ++i) res.v[i] = w[i] - res.grad_q[i];
   res.div_before = divergence(scheme.rhs_divergence, d, w);
   res.div_after = divergence(scheme.rhs_divergence, d, std::span<const Vec<D>>(res.v));
-  if (opt.keep_system) {
-    if (res.assembly_ranks > 1) sys.A = gather_rows(sys.A);
-    res.system = std::move(sys);
-  }
+  if (opt.keep_system) res.system = res.assembly_ranks > 1 ? ProjectionSystem(whole()) : std::move(sys);
   return res;
 }
 

@@ -177,7 +177,8 @@ nlohmann::json report_json(const ReadySet<D>& set, const ProjectionResult<D>& r,
   j["parallel"] = {{"ranks", parallel_size()},
                    {"threads", omp_get_max_threads()},
                    {"assembly", r.assembly_ranks > 1 ? "distributed" : "replicated"},
-                   {"rank0_rows", r.local_rows}};
+                   {"rank0_rows", r.local_rows},
+                   {"off_rank_fraction", r.off_rank_fraction}};
   j["particles"] = {{"total", ps.size()}, {"fluid", ps.count(Kind::Fluid)},
                     {"boundary", ps.count(Kind::Boundary)}, {"dimension", D}};
   auto fluid = [](const ParticleSet<D>& p, std::size_t i) { return p.is_fluid(i); };

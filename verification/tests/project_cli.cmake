@@ -117,6 +117,18 @@ if(SPHV_WITH_PETSC)
     COMMAND /bin/sh -c "cd '${_proj_work}' && rm -rf mirror && mkdir mirror && cd mirror && ${_proj_layout} && ${_proj_mirror} --solver petsc-gmres-hypre --out R.csv --report S.json --write-system sys1 && ${_proj_mpi} ${_proj_mirror} --solver petsc-gmres-hypre --out R2.csv --report S2.json --write-system sys2 && ${_proj_cmp} R.csv R2.csv q 1e-8 && for f in A.mtx b.mtx unknowns.csv; do grep -v '^[%#]' sys1/$f > d1 && grep -v '^[%#]' sys2/$f > d2 && cmp d1 d2 || exit 1; done && /usr/bin/python3 -c \"import json; j = json.load(open('S2.json')); p = j['parallel']; d = j['direct_check']; assert j['converged'] and p['ranks'] == 2 and p['assembly'] == 'distributed' and p['rank0_rows'] == 181 and j['matrix']['rows'] == 361 and d['done'] and d['max_relative'] < 1e-8, (p, d)\" && /usr/bin/python3 -c \"import json; j = json.load(open('S.json')); d = j['direct_check']; b = j['boundary']; assert j['converged'] and d['done'] and d['max_relative'] < 1e-8 and b['treatment'] == 'mirror' and b['unknowns'] == 361 and b['mirror']['copied'] == 368 and j['matrix']['rows'] == 361, (d, b); assert sum(1 for l in open('R.csv') if not l.startswith('#')) == 1 + 729\"")
   set_tests_properties(cli.project_mirror_boundary PROPERTIES LABELS "unit;mpi" PROCESSORS 2
     ENVIRONMENT "${SPHV_MPI_TEST_ENVIRONMENT}")
+
+  # The ranks' unknowns are numbered along a space-filling curve, so each
+  # rank's rows are a compact region whatever the particles' order: on a
+  # shuffled particle file (2500 fluid particles, h = 2 dx) under 1/40 of
+  # A's entries couple to the other rank (a plain split of the shuffled order
+  # would give about half), and 2 ranks give 1 rank's q.
+  set(_proj_shuffle "/usr/bin/python3 -c \"import random; L = open('P.csv').read().splitlines(True); c = [l for l in L if l.startswith('#')]; d = [l for l in L if not l.startswith('#')]; rows = d[1:]; random.Random(1).shuffle(rows); open('Q.csv', 'w').writelines(c + d[:1] + rows)\"")
+  set(_proj_any "$<TARGET_FILE:sphv_cli> project --particles Q.csv --kernel wendland-c2 --h 0.04 --laplacian brookshaw --velocity ${_proj_w} --boundary mirror --box 0,0,1,1 --solver petsc-gmres-gamg")
+  add_test(NAME cli.project_2_ranks_any_particle_order
+    COMMAND /bin/sh -c "cd '${_proj_work}' && rm -rf shuffled && mkdir shuffled && cd shuffled && $<TARGET_FILE:sphv_cli> layout --dx 0.02 --band 0.06 --kernel wendland-c2 --h 0.04 --jitter 0.1 --out P.csv && ${_proj_shuffle} && ${_proj_any} --out R1.csv && ${_proj_mpi} ${_proj_any} --out R2.csv --report S2.json && ${_proj_cmp} R1.csv R2.csv q 1e-8 && /usr/bin/python3 -c \"import json; p = json.load(open('S2.json'))['parallel']; assert p['assembly'] == 'distributed' and 0 < p['off_rank_fraction'] < 0.04, p\"")
+  set_tests_properties(cli.project_2_ranks_any_particle_order PROPERTIES LABELS "unit;mpi" PROCESSORS 2
+    ENVIRONMENT "${SPHV_MPI_TEST_ENVIRONMENT}")
 endif()
 
 # --solution (docs/formats.md §9): NumPy's least-squares q for the exported

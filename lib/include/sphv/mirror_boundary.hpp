@@ -94,11 +94,11 @@ template <int D>
 ProjectionSystem assemble_mirrored_projection(const ProjectionScheme& scheme,
                                               const Discretization<D>& d,
                                               std::span<const Vec<D>> w, const MirrorMap& map);
-/// The same for unknowns [first, first + count) only (an MPI rank's share):
-/// those rows, with every unknown's column.
+/// The same for the given unknowns only, in that order (an MPI rank's
+/// share): their rows, with every unknown's column.
 template <int D>
 ProjectionSystem assemble_mirrored_projection(const ProjectionScheme& scheme,
                                               const Discretization<D>& d, std::span<const Vec<D>> w,
-                                              const MirrorMap& map, std::size_t first, std::size_t count);
+                                              const MirrorMap& map, std::span<const Index> unknowns);
 
 }  // namespace sphv

@@ -153,6 +153,9 @@ struct ProjectionResult {
   /// the rows, and how many this rank assembled (all of them on one rank).
   int assembly_ranks = 1;
   std::size_t local_rows = 0;
+  /// With several ranks: the fraction of A's entries that couple a rank's
+  /// row to another rank's unknown (0 on one rank).
+  double off_rank_fraction = 0.0;
   double assembly_seconds = 0.0;
   /// The particle index of each unknown (row of A): every particle (band
   /// formulation), the fluid particles with mirrored boundaries.
@@ -174,10 +177,12 @@ struct ProjectionResult {
 /// rank calls it with the same particles and gets the same result. With
 /// several ranks and a solver that takes distributed rows (the petsc-*
 /// solvers, auto; Solver::accepts_row_blocks) each rank assembles only the
-/// rows of the unknowns it owns, parallel_row_block(N) in unknown order
-/// (particle order; sphv's layouts are generated slab by slab, so a rank's
-/// particles are a spatial slab), and the solver works on those rows; b and
-/// q are gathered whole. The direct check and keep_system gather the rows.
+/// rows of the unknowns it owns, and the solver works on those rows: the
+/// unknowns are numbered along a space-filling curve (spatial_order.hpp)
+/// and rank r owns block parallel_row_block(N) of that numbering, a compact
+/// region whatever order the particles came in. b and q are gathered whole,
+/// and returned in unknown order. The direct check and keep_system gather
+/// the rows back into unknown order: one rank's system, entry for entry.
 template <int D>
 ProjectionResult<D> project(const Discretization<D>& d, std::span<const Vec<D>> w,
                             const ProjectionOptions& options = {});
