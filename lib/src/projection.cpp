@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "sphv/formulas/evaluate.hpp"
 #include "sphv/mirror_boundary.hpp"
@@ -312,7 +313,9 @@ SparseMatrixR renumbered(const SparseMatrixR& A, std::span<const std::size_t> ro
   out.resizeNonZeros(A.nonZeros());
   SI* outer = out.outerIndexPtr();
   outer[0] = 0;
-  auto from = [&](Eigen::Index r) { return row_from.empty() ? r : static_cast<Eigen::Index>(row_from[static_cast<std::size_t>(r)]); };
+  auto from = [&](Eigen::Index r) {
+    return row_from.empty() ? r : static_cast<Eigen::Index>(row_from[static_cast<std::size_t>(r)]);
+  };
   for (Eigen::Index r = 0; r < m; ++r) {
     const Eigen::Index o = from(r);
     outer[r + 1] = outer[r] + (A.outerIndexPtr()[o + 1] - A.outerIndexPtr()[o]);
