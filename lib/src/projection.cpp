@@ -404,8 +404,7 @@ std::size_t assemble_for_boundary(const ProjectionScheme& scheme, const Discreti
     sum_over_ranks(counts);
     nonzeros = counts[0];
     res.off_rank_fraction = counts[0] > 0.0 ? counts[1] / counts[0] : 0.0;
-    const std::vector<double> b = allgather(std::span<const double>(sys.b.data(), static_cast<std::size_t>(sys.b.size())));
-    sys.b = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
+    sys.b = gather_blocks(sys.b);
   }
   res.nonzeros = static_cast<std::size_t>(nonzeros);
   return block.first;

@@ -72,7 +72,7 @@ double norm_bound_of_rows(const SparseMatrixR& A, bool distributed) {
     row_max = std::max(row_max, row);
   }
   if (distributed) {
-    sum_over_ranks(std::span<double>(col.data(), static_cast<std::size_t>(col.size())));
+    sum_over_ranks(col);
     row_max = max_over_ranks(row_max);
   }
   const double col_max = col.size() > 0 ? col.maxCoeff() : 0.0;
@@ -86,6 +86,15 @@ double matrix_norm_bound(const SparseMatrixR& A) { return norm_bound_of_rows(A, 
 double relative_asymmetry(const SparseMatrixR& rows, Eigen::Index first_row) {
   if (first_row == 0 && rows.rows() == rows.cols()) return relative_asymmetry(rows);
   return detail::distributed_relative_asymmetry(rows, first_row);
+}
+
+Eigen::VectorXd gather_blocks(const Eigen::VectorXd& mine) {
+  const std::vector<double> all = allgather(std::span<const double>(mine.data(), static_cast<std::size_t>(mine.size())));
+  return Eigen::Map<const Eigen::VectorXd>(all.data(), static_cast<Eigen::Index>(all.size()));
+}
+
+void sum_over_ranks(Eigen::VectorXd& v) {
+  sum_over_ranks(std::span<double>(v.data(), static_cast<std::size_t>(v.size())));
 }
 
 SparseMatrixR gather_rows(const SparseMatrixR& rows) {
@@ -253,24 +262,20 @@ Eigen::VectorXd Solver::left_null(const SparseMatrixR& A) {
 
 Eigen::VectorXd Solver::product(const Eigen::VectorXd& q) const {
   const Eigen::VectorXd mine = (*A_) * q;
-  if (!distributed()) return mine;
-  const std::vector<double> all = allgather(std::span<const double>(mine.data(), static_cast<std::size_t>(mine.size())));
-  return Eigen::Map<const Eigen::VectorXd>(all.data(), static_cast<Eigen::Index>(all.size()));
+  return distributed() ? gather_blocks(mine) : mine;
 }
 
 Eigen::VectorXd Solver::transpose_product(const Eigen::VectorXd& r) const {
   if (!distributed()) return A_->transpose() * r;
   Eigen::VectorXd t = A_->transpose() * r.segment(first_row_, A_->rows());
-  sum_over_ranks(std::span<double>(t.data(), static_cast<std::size_t>(t.size())));
+  sum_over_ranks(t);
   return t;
 }
 
 Eigen::VectorXd Solver::whole_diagonal() const {
   Eigen::VectorXd d = Eigen::VectorXd::Zero(A_->rows());
   for (Eigen::Index i = 0; i < A_->rows(); ++i) d[i] = A_->coeff(i, first_row_ + i);
-  if (!distributed()) return d;
-  const std::vector<double> all = allgather(std::span<const double>(d.data(), static_cast<std::size_t>(d.size())));
-  return Eigen::Map<const Eigen::VectorXd>(all.data(), static_cast<Eigen::Index>(all.size()));
+  return distributed() ? gather_blocks(d) : d;
 }
 
 double Solver::measure_denominator(double q_norm) const {

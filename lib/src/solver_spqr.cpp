@@ -49,7 +49,7 @@ class Spqr final : public Solver {
     };
     how.record = [&](const Eigen::VectorXd& x) { return record(x, rep); };
     how.tolerance = options().tolerance;
-    const detail::RefinementResult res = detail::refine([&A](const Eigen::VectorXd& x) { return Eigen::VectorXd(A * x); }, b, q, how);
+    const detail::RefinementResult res = detail::refine([this](const Eigen::VectorXd& x) { return product(x); }, b, q, how);
     Outcome out;
     out.iterations = res.steps;
     out.message = "numerical rank " + std::to_string(qr_->rank()) + " of " + std::to_string(A.rows());

@@ -268,6 +268,11 @@ double relative_asymmetry(const SparseMatrixR& rows, Eigen::Index first_row);
 /// The whole matrix on every rank from every rank's rows (collective), e.g.
 /// to check a distributed solve against a direct one.
 SparseMatrixR gather_rows(const SparseMatrixR& rows);
+/// Every rank's block of a vector, concatenated in rank order, on every
+/// rank (collective; parallel.hpp's allgather for Eigen vectors).
+Eigen::VectorXd gather_blocks(const Eigen::VectorXd& mine);
+/// Element-wise sum over the ranks, in place (parallel.hpp's sum_over_ranks).
+void sum_over_ranks(Eigen::VectorXd& v);
 /// A counts as symmetric when relative_asymmetry(A) <= kSymmetryTolerance:
 /// rounding in the assembly (products in different orders) is ~1e-16.
 inline constexpr double kSymmetryTolerance = 1e-12;

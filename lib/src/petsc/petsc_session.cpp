@@ -112,32 +112,40 @@ ParallelSession::~ParallelSession() {
   g_session = false;
 }
 
-int parallel_rank() {
+namespace {
+
+/// The communicator sphv's ranks share (PETSc's once PETSc is up); false
+/// when MPI is not running (one process, or after MPI_Finalize).
+bool world_comm(MPI_Comm* comm) {
   int up = 0, down = 0;
   MPI_Initialized(&up);
   MPI_Finalized(&down);
-  if (!up || down) return 0;
+  if (!up || down) return false;
+  *comm = PetscInitializeCalled ? PETSC_COMM_WORLD : MPI_COMM_WORLD;
+  return true;
+}
+
+}  // namespace
+
+int parallel_rank() {
+  MPI_Comm comm = MPI_COMM_NULL;
+  if (!world_comm(&comm)) return 0;
   int r = 0;
-  MPI_Comm_rank(PetscInitializeCalled ? PETSC_COMM_WORLD : MPI_COMM_WORLD, &r);
+  MPI_Comm_rank(comm, &r);
   return r;
 }
 
 int parallel_size() {
-  int up = 0, down = 0;
-  MPI_Initialized(&up);
-  MPI_Finalized(&down);
-  if (!up || down) return 1;
+  MPI_Comm comm = MPI_COMM_NULL;
+  if (!world_comm(&comm)) return 1;
   int s = 1;
-  MPI_Comm_size(PetscInitializeCalled ? PETSC_COMM_WORLD : MPI_COMM_WORLD, &s);
+  MPI_Comm_size(comm, &s);
   return s;
 }
 
 std::vector<std::string> gather_to_rank0(const std::string& text) {
-  int up = 0, down = 0;
-  MPI_Initialized(&up);
-  MPI_Finalized(&down);
-  if (!up || down) return {text};
-  const MPI_Comm comm = PetscInitializeCalled ? PETSC_COMM_WORLD : MPI_COMM_WORLD;
+  MPI_Comm comm = MPI_COMM_NULL;
+  if (!world_comm(&comm)) return {text};
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
@@ -165,13 +173,10 @@ std::vector<std::string> gather_to_rank0(const std::string& text) {
 
 namespace {
 
-/// The communicator of the collectives below; false on one process without MPI.
+/// The communicator of the collectives below; false when there is one rank
+/// (nothing to communicate).
 bool collective_comm(MPI_Comm* comm) {
-  int up = 0, down = 0;
-  MPI_Initialized(&up);
-  MPI_Finalized(&down);
-  if (!up || down) return false;
-  *comm = PetscInitializeCalled ? PETSC_COMM_WORLD : MPI_COMM_WORLD;
+  if (!world_comm(comm)) return false;
   int size = 1;
   MPI_Comm_size(*comm, &size);
   return size > 1;
@@ -249,12 +254,8 @@ struct SharedCounter::Impl {
 };
 
 SharedCounter::SharedCounter() : impl_(std::make_unique<Impl>()) {
-  int up = 0, down = 0;
-  MPI_Initialized(&up);
-  MPI_Finalized(&down);
-  if (!up || down) return;
+  if (!world_comm(&impl_->comm)) return;
   impl_->mpi = true;
-  impl_->comm = PetscInitializeCalled ? PETSC_COMM_WORLD : MPI_COMM_WORLD;
   int rank = 0;
   MPI_Comm_rank(impl_->comm, &rank);
   const MPI_Aint bytes = rank == 0 ? static_cast<MPI_Aint>(sizeof(long)) : 0;

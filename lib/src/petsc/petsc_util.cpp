@@ -73,7 +73,7 @@ Eigen::VectorXd minus_row(const SparseMatrixR& A, Eigen::Index a_first, Eigen::I
   if (k >= a_first && k < a_first + A.rows())
     for (SparseMatrixR::InnerIterator it(A, k - a_first); it; ++it) g[it.col()] = -scale * it.value();
   // Held by one rank when A is distributed, by all when it is whole.
-  if (A.rows() != A.cols()) sum_over_ranks(std::span<double>(g.data(), static_cast<std::size_t>(g.size())));
+  if (A.rows() != A.cols()) sum_over_ranks(g);
   return g;
 }
 
