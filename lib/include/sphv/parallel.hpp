@@ -70,7 +70,6 @@ class SharedCounter {
 /// petsc-* solvers' matrices and vectors use the same split.
 struct RowBlock {
   std::size_t first = 0, count = 0, global = 0;
-  bool whole() const { return first == 0 && count == global; }
 };
 RowBlock parallel_row_block(std::size_t n);
 /// Collectives over every rank (each rank calls them, in the same order);
