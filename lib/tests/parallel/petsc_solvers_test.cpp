@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -184,7 +185,15 @@ TEST(DistributedRows, EverySolverGivesTheWholeMatrixsAnswer) {
     EXPECT_EQ(r.solver, whole->report().solver);
     EXPECT_LE(r.measured, kDefaultSolverTolerance);
     EXPECT_NEAR(r.matrix_norm, whole->report().matrix_norm, 1e-14 * whole->report().matrix_norm);
-    EXPECT_NEAR(r.residual, whole->report().residual, 1e-9 * whole->report().residual);
+    // The residuals |A q - b| / |b| differ by at most |A| |qs - qw| / |b|
+    // (triangle inequality, |A|_2 <= matrix_norm) plus the rounding of each
+    // evaluation, |fl(A q - b) - (A q - b)| <= k u (|A| |q| + |b|) with k the
+    // row length (<= 100 here) and u = 1.1e-16: 1.1e-14 each. On consistent systems
+    // (thesis/difference) both residuals ARE rounding, ~1e-15, so a relative
+    // comparison of the two says nothing (it failed at 2.4e-15 under ASan).
+    const double nb = s.b.norm(), nA = whole->report().matrix_norm;
+    EXPECT_LE(std::abs(r.residual - whole->report().residual) * nb,
+              nA * (qs - qw).norm() + 2.2e-14 * (nA * qw.norm() + nb));
     EXPECT_LE(relative_error(qs, s), kAgreement);
     EXPECT_LE((qs - qw).norm(), 1e-8 * qw.norm());
     EXPECT_TRUE(same_on_every_rank(qs));
