@@ -12,11 +12,14 @@
 //      through y, if y_k != 0; the Perron vector of an irreducible M-matrix
 //      is positive);
 //   3. FGMRES (right preconditioning: its residual is the true one) or CG.
-// y comes from an AMG hierarchy of S' (the pinned S) applied transposed
-// (KSPSolveTranspose): S'^T u = -(row k of S)^T has u_k = 0 (sum the
-// equations: the rows of S sum to zero), and so S^T (u + e_k) = 0. M^-1 S'
-// and its transpose S'^T M^-T have the same spectrum, so this solve
-// converges as the main one does. petsc-gmres-gamg uses its own hierarchy;
+// y comes from an AMG hierarchy of S' (the pinned S) applied transposed:
+// S'^T u = -(row k of S)^T has u_k = 0 (sum the equations: the rows of S sum
+// to zero), and so S^T (u + e_k) = 0. M^-1 S' and its transpose S'^T M^-T
+// have the same spectrum, so this solve converges as the main one does. It
+// is FGMRES on shells of S'^T and M^-T (petsc_transposed.hpp), not
+// KSPSolveTranspose with GMRES, which applied the hierarchy twice per
+// iteration (at 2D 99 856 on 2 ranks, 1043 transposed mat-vecs against the
+// main solve's 380). petsc-gmres-gamg uses its own hierarchy;
 // BoomerAMG's transposed cycle breaks down at once (DIVERGED_BREAKDOWN:
 // hypre's SolveT supports few smoothers), so petsc-gmres-hypre builds a
 // GAMG hierarchy of S' for y alone. An AMG hierarchy of S^T itself (0.2.0's
@@ -40,6 +43,7 @@
 #include <cmath>
 
 #include "petsc_solver.hpp"
+#include "petsc_transposed.hpp"
 
 namespace sphv::petsc {
 namespace {
@@ -148,11 +152,13 @@ class PetscAmg final : public PetscSolver {
       pc = own;
     }
     const double tol = std::max(kNullVectorFloor, kNullVectorToleranceFraction * options().tolerance);
-    OwnedKsp ksp = make_aux_ksp(S_, KSPGMRES, pc, tol, g.norm(), cap);
+    OwnedMat St = transposed_operator(S_);
+    OwnedPc Mt = transposed_preconditioner(pc);
+    OwnedKsp ksp = make_aux_ksp(St, KSPFGMRES, Mt, tol, g.norm(), cap);
     OwnedVec rhs = to_petsc(g, range_);
     OwnedVec u = to_petsc(Eigen::VectorXd::Zero(unknowns()), range_);
     try {
-      SPHV_PETSC(KSPSolveTranspose(ksp, rhs, u));
+      SPHV_PETSC(KSPSolve(ksp, rhs, u));
     } catch (const Error& e) {
       objects_undefined();
       throw Error(std::string(name_) + ": the left null vector's solve (A^T y = 0, GAMG transposed) " +

@@ -123,7 +123,7 @@ TEST(PetscSolvers, AnErrorInsideASolveIsAStatusNotACrash) {
     const SolverReport& r = solver->report();
     EXPECT_FALSE(r.converged);
     EXPECT_EQ(r.status, SolverStatus::NumericalIssue);
-    EXPECT_NE(r.message.find("KSPSolveTranspose"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("left null vector's solve"), std::string::npos) << r.message;
     EXPECT_NE(r.message.find("SOR"), std::string::npos) << r.message;
   }  // the solver and its PETSc objects go here
   auto next = make_solver("petsc-gmres-gamg");
