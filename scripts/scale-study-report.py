@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The scale study's tables (scripts/scale-study.sh): reads OUT/runs/ and
 writes OUT/scale.json and OUT/scale.md, each to a temporary file renamed
-into place. Usage: scale-study-report.py OUT LIMIT_SECONDS"""
+into place. Usage: scale-study-report.py OUT LIMIT_SECONDS [MEMORY_LIMIT_GIB]"""
 import json
 import os
 import re
@@ -34,13 +34,22 @@ def peak_rss_mb(text):
     return int(m.group(1)) / 1024.0 if m else None
 
 
-def status_of(rc):
+# What an allocation failure under the study's `ulimit -v` prints: C++'s
+# std::bad_alloc (sphv reports it as the solver's failure, exit 3), PETSc's
+# PETSC_ERR_MEM, SuiteSparse's "CHOLMOD error: out of memory" (SPQR then
+# crashed in spqr_rconvert, exit 139, with SuiteSparse 5.12 at a 1 GiB limit).
+OUT_OF_MEMORY = re.compile(r"bad_alloc|[Oo]ut of memory|CHOLMOD_OUT_OF_MEMORY")
+
+
+def status_of(rc, log):
     if rc == 0:
         return "converged"
-    if rc == 3:
-        return "not-converged"
     if rc in (124, 137):
         return "timeout"
+    if OUT_OF_MEMORY.search(log or ""):
+        return "out-of-memory"
+    if rc == 3:
+        return "not-converged"
     return f"error (exit {rc})"
 
 
@@ -53,7 +62,8 @@ def row(runs, stem, limit):
     dim, n, solver = read(os.path.join(runs, stem + ".case")).split()
     rc = int(read(os.path.join(runs, stem + ".rc")).strip())
     time_text = read(os.path.join(runs, stem + ".time"))
-    r = {"dim": int(dim), "n": int(n), "solver": solver, "status": status_of(rc), "exit": rc,
+    log = read(os.path.join(runs, stem + ".log"))
+    r = {"dim": int(dim), "n": int(n), "solver": solver, "status": status_of(rc, log), "exit": rc,
          "wall_s": wall_seconds(time_text), "peak_rss_mb": peak_rss_mb(time_text)}
     if r["status"] == "timeout":
         r["wall_s"] = float(limit)
@@ -69,7 +79,7 @@ def row(runs, stem, limit):
                   "direct_check_s": dc.get("seconds") if dc.get("done") else None,
                   "direct_reference": dc.get("reference") if dc.get("done") else None})
     else:
-        r["message"] = last_error(read(os.path.join(runs, stem + ".log")))
+        r["message"] = last_error(log)
     return r
 
 
@@ -77,8 +87,9 @@ def fmt(x, spec):
     return "" if x is None else format(x, spec)
 
 
-def markdown(rows, limit):
-    out = [f"# The scale study (scripts/scale-study.sh; limit {limit} s per run)", "",
+def markdown(rows, limit, memory_gib):
+    memory = f", {memory_gib} GiB of address space" if memory_gib is not None else ""
+    out = [f"# The scale study (scripts/scale-study.sh; limit {limit} s{memory} per run)", "",
            "Mirrored boundary, Brookshaw rows, jitter 0.1, h = 2 dx, Wendland C2. A solver runs at a "
            "size only if it converged within the limit at the size before. Wall time is the whole "
            "process: start-up, reading the particles, the solve, the direct check and writing.", "",
@@ -113,9 +124,10 @@ def write_atomically(path, text):
 
 
 def main():
-    if len(sys.argv) != 3:
+    if len(sys.argv) not in (3, 4):
         sys.exit(__doc__)
     out, limit = sys.argv[1], int(sys.argv[2])
+    memory_gib = int(sys.argv[3]) if len(sys.argv) == 4 else None
     runs = os.path.join(out, "runs")
     stems = sorted(f[:-5] for f in os.listdir(runs) if f.endswith(".case"))
     rows = [row(runs, s, limit) for s in stems]
@@ -124,8 +136,9 @@ def main():
     rows = [r for _, r in sorted(zip((mtime[s] for s in stems), rows), key=lambda t: t[0])]
     rows.sort(key=lambda r: (r["dim"], r["n"]))
     write_atomically(os.path.join(out, "scale.json"),
-                     json.dumps({"format": FORMAT, "limit_s": limit, "rows": rows}, indent=2) + "\n")
-    table = markdown(rows, limit)
+                     json.dumps({"format": FORMAT, "limit_s": limit, "memory_limit_gib": memory_gib,
+                                 "rows": rows}, indent=2) + "\n")
+    table = markdown(rows, limit, memory_gib)
     write_atomically(os.path.join(out, "scale.md"), table)
     print(table, end="")
 

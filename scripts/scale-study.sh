@@ -16,8 +16,12 @@
 # Env:    SIZES_2D, SIZES_3D (target N, default "10000 100000 1000000"; each
 #         becomes the nearest whole lattice, e.g. 316^2 = 99 856; "none" for
 #         none), SOLVERS (default every registered one, `sphv list solvers`),
-#         LIMIT (seconds per run, default 600), OUT (default
-#         BUILD_DIR/scale-study), OMP_NUM_THREADS (default 1)
+#         LIMIT (seconds per run, default 600), MEMORY_LIMIT (GiB of
+#         address space per run, default two thirds of MemTotal: a direct
+#         factorisation at 10^6 can ask for more than the machine has, and
+#         is then recorded as out of memory instead of swapping the machine
+#         to a halt), OUT (default BUILD_DIR/scale-study), OMP_NUM_THREADS
+#         (default 1)
 # Writes: OUT/scale.json (format: docs/formats.md, "Scale study") and
 #         OUT/scale.md, each written to a temporary file and renamed; the
 #         per-run reports and logs under OUT/runs/.
@@ -35,6 +39,8 @@ sizes3="${SIZES_3D:-10000 100000 1000000}"
 [[ "$sizes3" == none ]] && sizes3=""
 limit="${LIMIT:-600}"
 [[ "$limit" =~ ^[1-9][0-9]*$ ]] || die "LIMIT must be a positive whole number of seconds, got '$limit'"
+memory_gib="${MEMORY_LIMIT:-$(awk '/^MemTotal:/ {print int($2 * 2 / 3 / 1048576)}' /proc/meminfo)}"
+[[ "$memory_gib" =~ ^[1-9][0-9]*$ ]] || die "MEMORY_LIMIT must be a positive whole number of GiB, got '$memory_gib'"
 solvers="${SOLVERS:-$("$sphv" list solvers | awk '{print $1}')}"
 known="$("$sphv" list solvers | awk '{print $1}')"
 for s in $solvers; do
@@ -65,11 +71,13 @@ study() {  # study D SIZES
     for s in $alive; do
       echo "scale-study.sh: ${d}D, $((c ** d)) fluid particles, $s (limit $limit s)" >&2
       rc=0
-      timeout --kill-after=30 "$limit" /usr/bin/time -v -o "$out/runs/$tag-$s.time" "$sphv" project \
+      # ulimit -v in a subshell: the limit applies to this run alone.
+      ( ulimit -v $((memory_gib * 1048576)); exec timeout --kill-after=30 "$limit" \
+        /usr/bin/time -v -o "$out/runs/$tag-$s.time" "$sphv" project \
         --particles "$out/runs/P-$tag.csv" --kernel wendland-c2 --h "$h" --laplacian brookshaw \
         --velocity "$velocity" --boundary mirror --box "$box" --solver "$s" --direct-check auto \
         --out "$out/runs/R-$tag-$s.csv" --report "$out/runs/$tag-$s.json" \
-        > "$out/runs/$tag-$s.log" 2>&1 || rc=$?
+        > "$out/runs/$tag-$s.log" 2>&1 ) || rc=$?
       echo "$rc" > "$out/runs/$tag-$s.rc"
       echo "$d $((c ** d)) $s" > "$out/runs/$tag-$s.case"
       rm -f "$out/runs/R-$tag-$s.csv"
@@ -82,4 +90,4 @@ study() {  # study D SIZES
 
 study 2 "$sizes2"
 study 3 "$sizes3"
-/usr/bin/python3 "$here/scale-study-report.py" "$out" "$limit"
+/usr/bin/python3 "$here/scale-study-report.py" "$out" "$limit" "$memory_gib"
