@@ -13,7 +13,7 @@
 #         (default "1"; "1 2" also compares q between 1 and 2 ranks. Each
 #         rank assembles only its own rows, but every rank holds all the
 #         particles and the whole neighbour list: at 10^6 the largest of 2
-#         ranks peaked at 0.82 GiB against 1.11 GiB for one),
+#         ranks peaked at 0.85 GiB against 1.21 GiB for one),
 #         SOLVER (default petsc-gmres-gamg), OUT (default a
 #         temporary directory), KEEP=1 to keep the particle and result files,
 #         OMP_NUM_THREADS (threads per rank for the neighbour search and the
