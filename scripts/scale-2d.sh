@@ -52,14 +52,15 @@ for r in $ranks; do
     --velocity "$velocity" --boundary mirror --box 0,0,1,1 --solver "$solver" \
     --out "$out/R-$r.csv" --report "$out/S-$r.json" > "$out/log-$r.txt" 2>&1 ||
     die "$r rank(s): sphv project failed (exit $?); see $out/log-$r.txt"
-  /usr/bin/python3 - "$out" "$r" <<'EOF'
-import json, re, sys
+  /usr/bin/python3 - "$out" "$r" "$here" <<'EOF'
+import json, sys
 out, r = sys.argv[1], sys.argv[2]
+sys.path.insert(0, sys.argv[3])
+from gnu_time import peak_rss_kib, wall_seconds
 rep = json.load(open(f"{out}/S-{r}.json"))
 t = open(f"{out}/time-{r}.txt").read()
-wall = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", t).group(1)
-rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", t).group(1)) / 2**20
-print(f"ranks {r}: wall {wall}, peak RSS {rss:.2f} GiB (largest process), "
+wall, rss = wall_seconds(t), peak_rss_kib(t) / 2**20
+print(f"ranks {r}: wall {wall:.2f} s, peak RSS {rss:.2f} GiB (largest process), "
       f"{rep['solver']} converged={rep['converged']} iterations={rep['iterations']} "
       f"backward error {rep['measured']:.2e}, assembly {rep['assembly_seconds']:.1f} s, "
       f"setup {rep['setup_seconds']:.1f} s, solve {rep['solve_seconds']:.1f} s")

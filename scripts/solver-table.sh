@@ -44,8 +44,10 @@ run() {
 }
 
 table() {  # the Markdown rows of every JSON file given
-  /usr/bin/python3 - "$@" <<'EOF'
-import json, re, sys
+  /usr/bin/python3 - "$here" "$@" <<'EOF'
+import json, sys
+sys.path.insert(0, sys.argv.pop(1))
+from gnu_time import peak_rss_kib
 # assembly/setup/solve: the last timed run's parts; total: Google Benchmark's
 # real time of that run (wall clock), cpu: its CPU time (one thread: what an
 # idle machine's wall clock would be, roughly).
@@ -58,8 +60,8 @@ for path in sys.argv[1:]:
         continue
     stem = path[:-5]
     load = open(stem + ".load").read().split("load average:")[-1].strip()
-    rss = re.search(r"Maximum resident set size \(kbytes\): (\d+)", open(stem + ".time").read())
-    rss = f"{int(rss.group(1)) / 1024:.0f}" if rss else "?"
+    rss = peak_rss_kib(open(stem + ".time").read())
+    rss = f"{rss / 1024:.0f}" if rss is not None else "?"
     for b in runs:
         if b.get("run_type") != "iteration":
             continue
