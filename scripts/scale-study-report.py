@@ -7,6 +7,8 @@ import os
 import re
 import sys
 
+from gnu_time import peak_rss_kib, wall_seconds
+
 FORMAT = 1
 
 
@@ -18,20 +20,9 @@ def read(path):
         return None
 
 
-def wall_seconds(text):
-    m = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", text or "")
-    if not m:
-        return None
-    parts = [float(p) for p in m.group(1).split(":")]
-    s = 0.0
-    for p in parts:
-        s = s * 60.0 + p
-    return s
-
-
 def peak_rss_mb(text):
-    m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", text or "")
-    return int(m.group(1)) / 1024.0 if m else None
+    kib = peak_rss_kib(text)
+    return kib / 1024.0 if kib is not None else None
 
 
 # What an allocation failure under the study's `ulimit -v` prints: C++'s
@@ -60,26 +51,33 @@ def last_error(log):
 
 def row(runs, stem, limit):
     dim, n, solver = read(os.path.join(runs, stem + ".case")).split()
+    r = {"dim": int(dim), "n": int(n), "solver": solver}
+    skipped = read(os.path.join(runs, stem + ".skipped"))
+    if skipped is not None:  # the linear-growth rule (scale-study.sh)
+        r.update({"status": "skipped", "exit": None, "wall_s": None, "peak_rss_mb": None,
+                  "message": "predicted past the limit: " + skipped.strip()})
+        return r
     rc = int(read(os.path.join(runs, stem + ".rc")).strip())
     time_text = read(os.path.join(runs, stem + ".time"))
     log = read(os.path.join(runs, stem + ".log"))
-    r = {"dim": int(dim), "n": int(n), "solver": solver, "status": status_of(rc, log), "exit": rc,
-         "wall_s": wall_seconds(time_text), "peak_rss_mb": peak_rss_mb(time_text)}
+    r.update({"status": status_of(rc, log), "exit": rc,
+              "wall_s": wall_seconds(time_text), "peak_rss_mb": peak_rss_mb(time_text)})
     if r["status"] == "timeout":
         r["wall_s"] = float(limit)
     rep = read(os.path.join(runs, stem + ".json"))
     if rep is not None:
         rep = json.loads(rep)
-        dc = rep.get("direct_check", {})
         r.update({"ran": rep.get("solver"), "selection": rep.get("selection", ""),
                   "iterations": rep.get("iterations"), "backward_error": rep.get("measured"),
                   "assembly_s": rep.get("assembly_seconds"), "setup_s": rep.get("setup_seconds"),
-                  "solve_s": rep.get("solve_seconds"),
-                  "q_vs_direct": dc.get("max_relative") if dc.get("done") else None,
-                  "direct_check_s": dc.get("seconds") if dc.get("done") else None,
-                  "direct_reference": dc.get("reference") if dc.get("done") else None})
+                  "solve_s": rep.get("solve_seconds")})
     else:
         r["message"] = last_error(log)
+    qdiff = read(os.path.join(runs, stem + ".qdiff"))
+    q = json.loads(qdiff) if qdiff is not None else None
+    r.update({"q_vs_direct": q["difference"]["max_relative"] if q else None,
+              "q_vs_direct_l2": q["difference"]["l2_relative"] if q else None,
+              "direct_reference": q["reference"] if q else None})
     return r
 
 
@@ -91,10 +89,13 @@ def markdown(rows, limit, memory_gib):
     memory = f", {memory_gib} GiB of address space" if memory_gib is not None else ""
     out = [f"# The scale study (scripts/scale-study.sh; limit {limit} s{memory} per run)", "",
            "Mirrored boundary, Brookshaw rows, jitter 0.1, h = 2 dx, Wendland C2. A solver runs at a "
-           "size only if it converged within the limit at the size before. Wall time is the whole "
-           "process: start-up, reading the particles, the solve, the direct check and writing.", "",
+           "size only if it converged within the limit at the size before, and is skipped when its "
+           "wall time there, scaled linearly in N, already exceeds the limit. Wall time is the whole "
+           "process: start-up, reading the particles, the solve and writing. q - q_direct: the "
+           "largest relative difference from the reference run's q (the first of cholmod, spqr and "
+           "petsc-mumps to converge at that size), fluid mean removed.", "",
            "| dim | N | solver | status | wall s | assembly s | setup s | solve s | iterations "
-           "| backward error | max rel. q - q_direct | direct check s | peak RSS MB |",
+           "| backward error | max rel. q - q_direct | reference | peak RSS MB |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         status = r["status"] + (f": {r['message']}" if r.get("message") else "")
@@ -103,7 +104,7 @@ def markdown(rows, limit, memory_gib):
                    f"| {fmt(r.get('assembly_s'), '.2f')} | {fmt(r.get('setup_s'), '.2f')} "
                    f"| {fmt(r.get('solve_s'), '.2f')} | {fmt(r.get('iterations'), 'd')} "
                    f"| {fmt(r.get('backward_error'), '.1e')} | {fmt(r.get('q_vs_direct'), '.1e')} "
-                   f"| {fmt(r.get('direct_check_s'), '.2f')} | {fmt(r['peak_rss_mb'], '.0f')} |")
+                   f"| {r.get('direct_reference') or ''} | {fmt(r['peak_rss_mb'], '.0f')} |")
     out += ["", "Largest N each solver reached (converged within the limit):", "",
             "| solver | 2D | 3D |", "|---|---|---|"]
     for s in dict.fromkeys(r["solver"] for r in rows):

@@ -4,9 +4,21 @@
 # C2, Brookshaw rows, mirrored boundary) with every solver, N from 10^4 to
 # 10^6 in 2D and 3D. A solver is tried at a size only if it converged within
 # LIMIT seconds at the size before, so each one runs up to the largest N it
-# reaches. Every run records its times, iterations, peak memory, backward
-# error and, for an iterative solver where a direct solve is affordable
-# (N <= 2e5), |q - q_direct| (sphv project --direct-check auto).
+# reaches. Every run records its times, iterations, peak memory and backward
+# error.
+#
+# q against a direct solution: each size's runs keep their q, and once all
+# have run every converged q is compared with the reference run's, the first
+# of cholmod, spqr and petsc-mumps to converge at that size
+# (scale-study-compare.py; the measure of sphv project's direct_check). The
+# reference is solved once per size, not once per run: at 3D 97 336 sphv
+# project's own direct check (cholmod) took 597 s, which inside a run's
+# LIMIT left no time for the solver under test.
+#
+# A solver is skipped at N, and not run, when its wall time at the size
+# before, scaled linearly to N, already exceeds LIMIT: no solver's time
+# grows more slowly than N (each reads the particles and the matrix, and no
+# iteration count falls with N), so such a run could only time out.
 #
 # ctest runs it as `scale.study` (label slow: hours, most of them spent in
 # the solvers that time out at 10^5 and 10^6) and at toy sizes as
@@ -54,37 +66,79 @@ rm -f "$out"/runs/*
 # cells N D: the lattice side whose d-th power is nearest N.
 cells() { /usr/bin/python3 -c "import sys; n, d = int(sys.argv[1]), int(sys.argv[2]); print(max(2, round(n ** (1.0 / d))))" "$1" "$2"; }
 
+# wall RUN_STEM: the run's wall-clock seconds from its GNU time report.
+wall() {
+  /usr/bin/python3 -c "import sys; sys.path.insert(0, sys.argv[1]); from gnu_time import wall_seconds
+print(wall_seconds(open(sys.argv[2]).read()))" "$here" "$1.time"
+}
+
 study() {  # study D SIZES
-  local d="$1" sizes="$2" alive="$solvers" n c dx h box velocity tag s rc
+  local d="$1" sizes="$2" alive="$solvers" n c dx h box velocity tag s rc prev_n=""
+  local -A prev_wall=()
   if [[ "$d" == 2 ]]; then box="0,0,1,1"; velocity="sin(3*x)*y;cos(2*y)+x*x"
   else box="0,0,0,1,1,1"; velocity="sin(3*x)*y*z;cos(2*y)+x*x;x*y-z*z"; fi
   for n in $sizes; do
     [[ "$n" =~ ^[1-9][0-9]*$ ]] || die "sizes must be positive integers, got '$n'"
-    [[ -n "$alive" ]] || break
     c="$(cells "$n" "$d")"
+    n=$((c ** d))
+    tag="${d}d-$n"
+    # The linear-growth rule (file comment): skip before making the layout.
+    local run_now=""
+    for s in $alive; do
+      if [[ -n "$prev_n" ]]; then
+        local predicted
+        predicted="$(/usr/bin/python3 -c "print(f'{${prev_wall[$s]} * $n / $prev_n:.0f}')")"
+        if (( predicted > limit )); then
+          echo "$d $n $s" > "$out/runs/$tag-$s.case"
+          echo "${prev_wall[$s]} s at N = $prev_n, x $n/$prev_n = $predicted s > the $limit s limit" \
+            > "$out/runs/$tag-$s.skipped"
+          echo "scale-study.sh: ${d}D, $n fluid particles, $s skipped (predicted $predicted s)" >&2
+          continue
+        fi
+      fi
+      run_now="$run_now $s"
+    done
+    [[ -n "$run_now" ]] || break
     dx="$(/usr/bin/python3 -c "print(repr(1.0 / $c))")"
     h="$(/usr/bin/python3 -c "print(repr(2.0 / $c))")"
-    tag="${d}d-$((c ** d))"
     "$sphv" layout --dx "$dx" --jitter 0.1 --band "$h" --box "$box" --kernel wendland-c2 --h "$h" \
       --out "$out/runs/P-$tag.csv" > /dev/null || die "sphv layout failed for ${d}D N ~ $n"
     local next=""
-    for s in $alive; do
-      echo "scale-study.sh: ${d}D, $((c ** d)) fluid particles, $s (limit $limit s)" >&2
+    for s in $run_now; do
+      echo "scale-study.sh: ${d}D, $n fluid particles, $s (limit $limit s, $memory_gib GiB)" >&2
       rc=0
       # ulimit -v in a subshell: the limit applies to this run alone.
       ( ulimit -v $((memory_gib * 1048576)); exec timeout --kill-after=30 "$limit" \
         /usr/bin/time -v -o "$out/runs/$tag-$s.time" "$sphv" project \
         --particles "$out/runs/P-$tag.csv" --kernel wendland-c2 --h "$h" --laplacian brookshaw \
-        --velocity "$velocity" --boundary mirror --box "$box" --solver "$s" --direct-check auto \
+        --velocity "$velocity" --boundary mirror --box "$box" --solver "$s" --direct-check off \
         --out "$out/runs/R-$tag-$s.csv" --report "$out/runs/$tag-$s.json" \
         > "$out/runs/$tag-$s.log" 2>&1 ) || rc=$?
       echo "$rc" > "$out/runs/$tag-$s.rc"
-      echo "$d $((c ** d)) $s" > "$out/runs/$tag-$s.case"
-      rm -f "$out/runs/R-$tag-$s.csv"
-      [[ "$rc" == 0 ]] && next="$next $s"
+      echo "$d $n $s" > "$out/runs/$tag-$s.case"
+      if [[ "$rc" == 0 ]]; then
+        next="$next $s"
+        prev_wall[$s]="$(wall "$out/runs/$tag-$s")"
+      fi
     done
+    local ref=""
+    for s in cholmod spqr petsc-mumps; do
+      if [[ " $next " == *" $s "* ]]; then ref="$s"; break; fi
+    done
+    if [[ -n "$ref" ]]; then
+      for s in $next; do
+        [[ "$s" == "$ref" ]] && continue
+        /usr/bin/python3 "$here/scale-study-compare.py" "$out/runs/P-$tag.csv" "$out/runs/R-$tag-$ref.csv" \
+          "$out/runs/R-$tag-$s.csv" > "$out/runs/$tag-$s.qdiff.tmp" &&
+          echo "{\"reference\": \"$ref\", \"difference\": $(cat "$out/runs/$tag-$s.qdiff.tmp")}" \
+            > "$out/runs/$tag-$s.qdiff" || die "comparing $s's q with $ref's failed (${d}D N = $n)"
+        rm -f "$out/runs/$tag-$s.qdiff.tmp"
+      done
+    fi
+    rm -f "$out/runs/P-$tag.csv" "$out/runs/R-$tag-"*.csv
     alive="$next"
-    rm -f "$out/runs/P-$tag.csv"
+    prev_n="$n"
+    [[ -n "$alive" ]] || break
   done
 }
 

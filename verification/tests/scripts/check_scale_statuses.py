@@ -38,6 +38,8 @@ got = {r["solver"]: r["status"] for r in doc["rows"]}
 want = {s: c[2] for s, c in cases.items()}
 assert got == want, f"{got} != {want}"
 timeouts = [r for r in doc["rows"] if r["status"] == "timeout"]
-assert all(r["wall_s"] == 60.0 for r in timeouts), timeouts
+assert all(r["wall_s"] == 60.0 for r in timeouts), timeouts  # the limit, not time's 1.5 s
+others = [r for r in doc["rows"] if r["status"] != "timeout"]
+assert all(r["wall_s"] == 1.5 for r in others), others  # GNU time's 0:01.50 (scripts/gnu_time.py)
 assert "8 GiB of address space" in open(os.path.join(work, "scale.md")).read()
 print(f"scale study statuses: {len(cases)} as expected")

@@ -25,9 +25,9 @@ for key, r in rows.items():
     assert r["wall_s"] > 0 and r["peak_rss_mb"] > 0, r
     if key[2] == "cgnr":
         assert r["direct_reference"] == "cholmod", r
-        assert r["q_vs_direct"] < 1e-6, r
+        assert r["q_vs_direct"] < 1e-6 and r["q_vs_direct_l2"] < 1e-6, r
     else:
-        assert r["q_vs_direct"] is None, r  # a direct solver is its own reference
+        assert r["q_vs_direct"] is None, r  # cholmod is the reference
 md = open(os.path.join(out, "scale.md")).read()
 assert "| cg | none | none |" in md, md
 assert "| cgnr | 900 | 512 |" in md, md
