@@ -36,13 +36,21 @@ add_library(sphv_warnings INTERFACE)
 target_compile_options(sphv_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${SPHV_WARNINGS_AS_ERRORS}>:-Werror>)
 
-# The commit and build that produced a result are recorded in every output file.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
-  OUTPUT_VARIABLE SPHV_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SPHV_GIT_COMMIT)
-  set(SPHV_GIT_COMMIT "unknown")
-endif()
+# The commit and build that produced a result are recorded in every output
+# file. The commit is read at every build, not at configure time, into
+# generated/sphv_git_commit.hpp (SPHV_GIT_COMMIT); a target that records it
+# links sphv_git_commit.
+set(SPHV_GIT_COMMIT_HEADER "${PROJECT_BINARY_DIR}/generated/sphv_git_commit.hpp")
+set(_sphv_write_commit "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "-DOUT=${SPHV_GIT_COMMIT_HEADER}" -P "${PROJECT_SOURCE_DIR}/cmake/write_git_commit.cmake")
+execute_process(COMMAND ${_sphv_write_commit})
+add_custom_target(sphv_git_commit_header
+  COMMAND ${_sphv_write_commit}
+  BYPRODUCTS "${SPHV_GIT_COMMIT_HEADER}"
+  COMMENT "" VERBATIM)
+add_library(sphv_git_commit INTERFACE)
+target_include_directories(sphv_git_commit INTERFACE "${PROJECT_BINARY_DIR}/generated")
+add_dependencies(sphv_git_commit sphv_git_commit_header)
 
 if(SPHV_BUILD_TESTS)
   enable_testing()

@@ -19,9 +19,9 @@ string(STRIP "${SPHV_BENCH_FLAGS}" SPHV_BENCH_FLAGS)
 add_library(sphv_bench_support OBJECT support/bench_main.cpp support/heap_meter.cpp)
 target_include_directories(sphv_bench_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}"
   "${NANOFLANN_INCLUDE_DIR}")
-target_link_libraries(sphv_bench_support PUBLIC sphv benchmark::benchmark PRIVATE sphv_warnings)
+target_link_libraries(sphv_bench_support PUBLIC sphv benchmark::benchmark PRIVATE sphv_warnings
+  sphv_git_commit)
 target_compile_definitions(sphv_bench_support PRIVATE
-  SPHV_GIT_COMMIT="${SPHV_GIT_COMMIT}"
   SPHV_BENCH_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
   SPHV_BENCH_CXX_FLAGS="${SPHV_BENCH_FLAGS}"
   SPHV_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

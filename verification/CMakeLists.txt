@@ -20,9 +20,8 @@ file(GLOB SPHV_HARNESS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/ha
 add_library(sphv_harness OBJECT ${SPHV_HARNESS_SOURCES})
 target_include_directories(sphv_harness PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(sphv_harness PUBLIC sphv sphv_expr nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE sphv_warnings)
+  PRIVATE sphv_warnings sphv_git_commit)
 target_compile_definitions(sphv_harness PUBLIC
-  SPHV_GIT_COMMIT="${SPHV_GIT_COMMIT}"
   SPHV_VERSION="${PROJECT_VERSION}"
   SPHV_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   SPHV_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"

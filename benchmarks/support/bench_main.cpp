@@ -4,6 +4,7 @@
 #include <string>
 
 #include "bench_main.hpp"
+#include "sphv_git_commit.hpp"
 #include "sphv/parallel.hpp"
 
 namespace sphv::bench {

@@ -216,7 +216,7 @@ void write_summary(const std::filesystem::path& dir, const flow::FlowSettings& s
                             {"wall_seconds", r.wall_seconds},
                             {"failure", r.failure},
                             {"metrics", r.metrics},
-                            {"commit", SPHV_GIT_COMMIT}};
+                            {"commit", harness::build_info().commit}};
   write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
 }
 

@@ -13,6 +13,7 @@
 #include <iostream>
 
 #include "cli/command.hpp"
+#include "harness/build_info.hpp"
 #include "sphv/atomic_file.hpp"
 #include "sphv/parallel.hpp"
 
@@ -73,7 +74,7 @@ int main(int argc, char** argv) {
       "130 interrupted (SIGINT), 143 terminated (SIGTERM).",
       "sphv"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("sphv ") + SPHV_VERSION + " (" + SPHV_GIT_COMMIT + ")");
+  app.set_version_flag("--version", std::string("sphv ") + SPHV_VERSION + " (" + sphv::harness::build_info().commit + ")");
   auto& reg = registry();
   std::sort(reg.begin(), reg.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
   for (const auto& r : reg) r.setup(app);

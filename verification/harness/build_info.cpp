@@ -4,6 +4,8 @@
 
 #include <ctime>
 
+#include "sphv_git_commit.hpp"
+
 namespace sphv::harness {
 
 BuildInfo build_info() {

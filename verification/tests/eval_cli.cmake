@@ -127,3 +127,8 @@ sphv_cli_test(list_refuses_unknown_topic ARGS "list|colours" EXIT 2)
 foreach(cmd eval layout list)
   sphv_cli_test(${cmd}_help_shows_a_sample_run ARGS "${cmd}|--help" EXIT 0 STDOUT "Sample runs?:\n +sphv ${cmd}")
 endforeach()
+
+add_test(NAME cli.version_names_the_built_commit
+  COMMAND "${CMAKE_COMMAND}" -DCLI=$<TARGET_FILE:sphv_cli> "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+          -P "${CMAKE_CURRENT_LIST_DIR}/scripts/check_version_commit.cmake")
+set_tests_properties(cli.version_names_the_built_commit PROPERTIES LABELS unit TIMEOUT 30)
