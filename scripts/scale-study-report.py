@@ -44,9 +44,21 @@ def status_of(rc, log):
     return f"error (exit {rc})"
 
 
+# Open MPI's handler prints a crash's signal and backtrace as "[host:pid] ...".
+MPI_TRACE = re.compile(r"^\[[^\]]+:\d+\]")
+
+
 def last_error(log):
-    lines = [l for l in (log or "").splitlines() if "error" in l.lower()]
-    return lines[-1].strip() if lines else ""
+    """What a run without a report said: the allocation failure if any, else
+    the last line that mentions an error, else the last line; never a line
+    of Open MPI's crash backtrace (the C library's message, e.g. "double
+    free or corruption", comes before it)."""
+    lines = [l.strip() for l in (log or "").splitlines() if l.strip() and not MPI_TRACE.match(l)]
+    for pick in (lambda l: OUT_OF_MEMORY.search(l), lambda l: "error" in l.lower(), lambda l: True):
+        chosen = [l for l in lines if pick(l)]
+        if chosen:
+            return chosen[-1]
+    return ""
 
 
 def row(runs, stem, limit):

@@ -24,6 +24,14 @@ cases = {  # solver: (exit status, log, expected status)
     "f": (124, "", "timeout"),
     "g": (137, "", "timeout"),
     "h": (1, "sphv: error: cannot read P.csv", "error (exit 1)"),
+    "i": (134, "double free or corruption (!prev)\n[vm:13937] *** Process received signal ***\n"
+               "[vm:13937] Signal: Aborted (6)\n[vm:13937] *** End of error message ***", "error (exit 134)"),
+}
+messages = {  # what a run without a report is summed up by
+    "c": "sphv: error: solver spqr did not converge (numerical-issue): std::bad_alloc",
+    "d": "CHOLMOD error: out of memory. file: ../Core/cholmod_memory.c line: 360",
+    "h": "sphv: error: cannot read P.csv",
+    "i": "double free or corruption (!prev)",
 }
 for s, (rc, log, _) in cases.items():
     stem = os.path.join(runs, f"2d-100-{s}")
@@ -37,6 +45,8 @@ assert doc["memory_limit_gib"] == 8 and doc["limit_s"] == 60, doc
 got = {r["solver"]: r["status"] for r in doc["rows"]}
 want = {s: c[2] for s, c in cases.items()}
 assert got == want, f"{got} != {want}"
+said = {r["solver"]: r.get("message") for r in doc["rows"]}
+assert all(said[s] == m for s, m in messages.items()), said
 timeouts = [r for r in doc["rows"] if r["status"] == "timeout"]
 assert all(r["wall_s"] == 60.0 for r in timeouts), timeouts  # the limit, not time's 1.5 s
 others = [r for r in doc["rows"] if r["status"] != "timeout"]
