@@ -90,7 +90,7 @@ study() {  # study D SIZES
         predicted="$(/usr/bin/python3 -c "print(f'{${prev_wall[$s]} * $n / $prev_n:.0f}')")"
         if (( predicted > limit )); then
           echo "$d $n $s" > "$out/runs/$tag-$s.case"
-          echo "${prev_wall[$s]} s at N = $prev_n, x $n/$prev_n = $predicted s > the $limit s limit" \
+          echo "$(printf '%.2f' "${prev_wall[$s]}") s at N = $prev_n, x $n/$prev_n = $predicted s > the $limit s limit" \
             > "$out/runs/$tag-$s.skipped"
           echo "scale-study.sh: ${d}D, $n fluid particles, $s skipped (predicted $predicted s)" >&2
           continue
