@@ -18,8 +18,8 @@
 // have the same spectrum, so this solve converges as the main one does. It
 // is FGMRES on shells of S'^T and M^-T (petsc_transposed.hpp), not
 // KSPSolveTranspose with GMRES, which applied the hierarchy twice per
-// iteration (at 2D 99 856 on 2 ranks, 1043 transposed mat-vecs against the
-// main solve's 380). petsc-gmres-gamg uses its own hierarchy;
+// iteration (2D 99 856 on 2 ranks: 67 applications for the two solves'
+// 20 + 23 iterations, 43 now). petsc-gmres-gamg uses its own hierarchy;
 // BoomerAMG's transposed cycle breaks down at once (DIVERGED_BREAKDOWN:
 // hypre's SolveT supports few smoothers), so petsc-gmres-hypre builds a
 // GAMG hierarchy of S' for y alone. An AMG hierarchy of S^T itself (0.2.0's
