@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The scale study's tables (scripts/scale-study.sh): reads OUT/runs/ and
 writes OUT/scale.json and OUT/scale.md, each to a temporary file renamed
-into place. Usage: scale-study-report.py OUT LIMIT_SECONDS [MEMORY_LIMIT_GIB]"""
+into place. Usage: scale-study-report.py OUT LIMIT_SECONDS [MEMORY_LIMIT_GIB|none]"""
 import json
 import os
 import re
@@ -140,7 +140,7 @@ def main():
     if len(sys.argv) not in (3, 4):
         sys.exit(__doc__)
     out, limit = sys.argv[1], int(sys.argv[2])
-    memory_gib = int(sys.argv[3]) if len(sys.argv) == 4 else None
+    memory_gib = int(sys.argv[3]) if len(sys.argv) == 4 and sys.argv[3] != "none" else None
     runs = os.path.join(out, "runs")
     stems = sorted(f[:-5] for f in os.listdir(runs) if f.endswith(".case"))
     rows = [row(runs, s, limit) for s in stems]

@@ -32,7 +32,8 @@
 #         address space per run, default two thirds of MemTotal: a direct
 #         factorisation at 10^6 can ask for more than the machine has, and
 #         is then recorded as out of memory instead of swapping the machine
-#         to a halt), OUT (default BUILD_DIR/scale-study), OMP_NUM_THREADS
+#         to a halt; "none" for no limit, which is also what a binary that
+#         cannot start under one gets, with a warning: a sanitizer build), OUT (default BUILD_DIR/scale-study), OMP_NUM_THREADS
 #         (default 1)
 # Writes: OUT/scale.json (format: docs/formats.md, "Scale study") and
 #         OUT/scale.md, each written to a temporary file and renamed; the
@@ -52,7 +53,20 @@ sizes3="${SIZES_3D:-10000 100000 1000000}"
 limit="${LIMIT:-600}"
 [[ "$limit" =~ ^[1-9][0-9]*$ ]] || die "LIMIT must be a positive whole number of seconds, got '$limit'"
 memory_gib="${MEMORY_LIMIT:-$(awk '/^MemTotal:/ {print int($2 * 2 / 3 / 1048576)}' /proc/meminfo)}"
-[[ "$memory_gib" =~ ^[1-9][0-9]*$ ]] || die "MEMORY_LIMIT must be a positive whole number of GiB, got '$memory_gib'"
+[[ "$memory_gib" =~ ^[1-9][0-9]*$ || "$memory_gib" == none ]] ||
+  die "MEMORY_LIMIT must be a positive whole number of GiB or 'none', got '$memory_gib'"
+# A sanitizer build reserves terabytes of address space for its shadow memory
+# and cannot start under any ulimit -v: then run without the limit, and say so.
+if [[ "$memory_gib" != none ]] && "$sphv" --version > /dev/null 2>&1 &&
+   ! bash -c 'ulimit -v "$1" && "$2" --version; exit $?' _ $((memory_gib * 1048576)) "$sphv" > /dev/null 2>&1; then
+  echo "scale-study.sh: warning: $sphv does not start under a $memory_gib GiB address-space limit" \
+       "(a sanitizer build?); the runs have no memory limit" >&2
+  memory_gib=none
+fi
+# limited CMD...: CMD under the memory limit, in a subshell (the limit is the run's alone).
+limited() {
+  if [[ "$memory_gib" == none ]]; then "$@"; else ( ulimit -v $((memory_gib * 1048576)); exec "$@" ); fi
+}
 solvers="${SOLVERS:-$("$sphv" list solvers | awk '{print $1}')}"
 known="$("$sphv" list solvers | awk '{print $1}')"
 for s in $solvers; do
@@ -105,15 +119,14 @@ study() {  # study D SIZES
       --out "$out/runs/P-$tag.csv" > /dev/null || die "sphv layout failed for ${d}D N ~ $n"
     local next=""
     for s in $run_now; do
-      echo "scale-study.sh: ${d}D, $n fluid particles, $s (limit $limit s, $memory_gib GiB)" >&2
+      echo "scale-study.sh: ${d}D, $n fluid particles, $s (limit $limit s, memory $memory_gib GiB)" >&2
       rc=0
-      # ulimit -v in a subshell: the limit applies to this run alone.
-      ( ulimit -v $((memory_gib * 1048576)); exec timeout --kill-after=30 "$limit" \
+      limited timeout --kill-after=30 "$limit" \
         /usr/bin/time -v -o "$out/runs/$tag-$s.time" "$sphv" project \
         --particles "$out/runs/P-$tag.csv" --kernel wendland-c2 --h "$h" --laplacian brookshaw \
         --velocity "$velocity" --boundary mirror --box "$box" --solver "$s" --direct-check off \
         --out "$out/runs/R-$tag-$s.csv" --report "$out/runs/$tag-$s.json" \
-        > "$out/runs/$tag-$s.log" 2>&1 ) || rc=$?
+        > "$out/runs/$tag-$s.log" 2>&1 || rc=$?
       echo "$rc" > "$out/runs/$tag-$s.rc"
       echo "$d $n $s" > "$out/runs/$tag-$s.case"
       if [[ "$rc" == 0 ]]; then
