@@ -1,12 +1,15 @@
 #!/usr/bin/python3
-"""One run's q against the reference run's q, for the scale study
+"""Runs' q against the reference run's q, for the scale study
 (scripts/scale-study.sh): the measure of sphv project's direct_check,
 |q - q_ref| / |q_ref| in the max norm and the 2-norm over the fluid
-particles, the fluid mean removed from both (docs/formats.md §11).
-Usage: scale-study-compare.py PARTICLES.csv REFERENCE.csv RUN.csv
-Prints {"max_relative": ..., "l2_relative": ...} as JSON."""
+particles, the fluid mean removed from both (docs/formats.md §11). The
+particles and the reference are read once for all the runs of a size.
+Usage: scale-study-compare.py PARTICLES.csv REF_SOLVER REF.csv RESULT.csv QDIFF [RESULT.csv QDIFF ...]
+Writes each QDIFF (to a temporary file, renamed) as
+{"reference": REF_SOLVER, "difference": {"max_relative": ..., "l2_relative": ...}}."""
 import csv
 import json
+import os
 import sys
 
 import numpy as np
@@ -26,14 +29,20 @@ def fluid_q(result, fluid):
 
 
 def main():
-    if len(sys.argv) != 4:
+    if len(sys.argv) < 6 or len(sys.argv) % 2 != 0:
         sys.exit(__doc__)
-    fluid = np.array([r["kind"] == "fluid" for r in rows(sys.argv[1])])
-    ref, run = fluid_q(sys.argv[2], fluid), fluid_q(sys.argv[3], fluid)
-    d = run - ref
+    particles, ref_solver, ref_csv = sys.argv[1:4]
+    fluid = np.array([r["kind"] == "fluid" for r in rows(particles)])
+    ref = fluid_q(ref_csv, fluid)
     dmax, dl2 = np.abs(ref).max(), np.linalg.norm(ref)
-    print(json.dumps({"max_relative": float(np.abs(d).max() / (dmax if dmax > 0 else 1.0)),
-                      "l2_relative": float(np.linalg.norm(d) / (dl2 if dl2 > 0 else 1.0))}))
+    for result, qdiff in zip(sys.argv[4::2], sys.argv[5::2]):
+        d = fluid_q(result, fluid) - ref
+        doc = {"reference": ref_solver,
+               "difference": {"max_relative": float(np.abs(d).max() / (dmax if dmax > 0 else 1.0)),
+                              "l2_relative": float(np.linalg.norm(d) / (dl2 if dl2 > 0 else 1.0))}}
+        with open(qdiff + ".tmp", "w") as f:
+            f.write(json.dumps(doc) + "\n")
+        os.replace(qdiff + ".tmp", qdiff)
 
 
 if __name__ == "__main__":

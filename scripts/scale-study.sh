@@ -33,8 +33,8 @@
 #         factorisation at 10^6 can ask for more than the machine has, and
 #         is then recorded as out of memory instead of swapping the machine
 #         to a halt; "none" for no limit, which is also what a binary that
-#         cannot start under one gets, with a warning: a sanitizer build), OUT (default BUILD_DIR/scale-study), OMP_NUM_THREADS
-#         (default 1)
+#         cannot start under one gets, with a warning: a sanitizer build),
+#         OUT (default BUILD_DIR/scale-study), OMP_NUM_THREADS (default 1)
 # Writes: OUT/scale.json (format: docs/formats.md, "Scale study") and
 #         OUT/scale.md, each written to a temporary file and renamed; the
 #         per-run reports and logs under OUT/runs/.
@@ -138,15 +138,13 @@ study() {  # study D SIZES
     for s in cholmod spqr petsc-mumps; do
       if [[ " $next " == *" $s "* ]]; then ref="$s"; break; fi
     done
-    if [[ -n "$ref" ]]; then
-      for s in $next; do
-        [[ "$s" == "$ref" ]] && continue
-        /usr/bin/python3 "$here/scale-study-compare.py" "$out/runs/P-$tag.csv" "$out/runs/R-$tag-$ref.csv" \
-          "$out/runs/R-$tag-$s.csv" > "$out/runs/$tag-$s.qdiff.tmp" &&
-          echo "{\"reference\": \"$ref\", \"difference\": $(cat "$out/runs/$tag-$s.qdiff.tmp")}" \
-            > "$out/runs/$tag-$s.qdiff" || die "comparing $s's q with $ref's failed (${d}D N = $n)"
-        rm -f "$out/runs/$tag-$s.qdiff.tmp"
-      done
+    local pairs=()
+    for s in $next; do
+      [[ "$s" == "$ref" ]] || pairs+=("$out/runs/R-$tag-$s.csv" "$out/runs/$tag-$s.qdiff")
+    done
+    if [[ -n "$ref" && ${#pairs[@]} -gt 0 ]]; then
+      /usr/bin/python3 "$here/scale-study-compare.py" "$out/runs/P-$tag.csv" "$ref" \
+        "$out/runs/R-$tag-$ref.csv" "${pairs[@]}" || die "comparing q with $ref's failed (${d}D N = $n)"
     fi
     rm -f "$out/runs/P-$tag.csv" "$out/runs/R-$tag-"*.csv
     alive="$next"
