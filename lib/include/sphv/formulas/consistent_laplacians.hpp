@@ -87,11 +87,11 @@ struct FatehiManzariFamily {
     const Vec<D> e = p.rij / r;
     const Vec<D> y = -p.rij;
     const double V = p.V_j();
-    const Mat<D> T = e * g.transpose();
+    const Mat<D> T = outer<D, D>(e, g);
     const Eigen::Map<const Eigen::Matrix<double, D * D, 1>> vecT(T.data());
-    st.M -= (V * g) * p.rij.transpose();
+    st.M -= outer<D, D>(V * g, p.rij);
     st.M_terms += V * g.norm() * r;
-    st.Q += (V * vecT) * e.transpose();
+    st.Q += outer<D * D, D>(V * vecT, e);
     int k = 0;
     for (int c = 0; c < D; ++c)
       for (int d = c; d < D; ++d, ++k) {

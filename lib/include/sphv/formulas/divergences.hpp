@@ -27,6 +27,7 @@ template <int D, template <int> class G>
 struct DivergenceOf {
   using Gradient = G<D>;
   using Setup = typename Gradient::Setup;
+  static constexpr bool self_pair_vanishes = detail::self_pair_vanishes<Gradient>();
   static constexpr bool kGradientFinishes = requires(const Setup& s, const Vec<D>& v) {
     Gradient::finish(s, 0, v);
   };
@@ -60,7 +61,7 @@ struct DivergenceOf {
   /// c_ij (w_j - w_i)^T, whose column a is component a's sum.
   static auto combine(const Vec<D>& dw, const Vec<D>& c) {
     if constexpr (kGradientFinishes)
-      return Mat<D>(c * dw.transpose());
+      return outer<D, D>(c, dw);
     else
       return dw.dot(c);
   }

@@ -180,15 +180,23 @@ auto evaluate_row(const View<D>& v, const K& kernel, std::span<const Value> fiel
   };
   using Sum = std::invoke_result_t<decltype(contribution), const P&>;
   Sum sum = detail::zero<Sum>();
+  // A linear formula's pairs exclude i itself; so does every setup.
+  constexpr bool with_self = linear && detail::self_pair_vanishes<F>();
   auto add = [&](std::size_t j) {
     const P p(row, W, j);
     if constexpr (fused)
-      if (linear || j != i) detail::setup_pair_of<F>(s, p, 0);
+      if (with_self || linear || j != i) detail::setup_pair_of<F>(s, p, 0);
     sum += contribution(p);
   };
   const Index* const first = v.nl.indices.data() + v.nl.offsets[i];
   const Index* const last = v.nl.indices.data() + v.nl.offsets[i + 1];
-  if constexpr (linear) {
+  if constexpr (with_self) {
+    // The self pair adds exactly +-0 to the setup and the sum (F says so),
+    // which leaves their bits as they were (a sum that starts at +0 is never
+    // -0): one loop over the row. Searching for i in the row, or branching
+    // on it, mispredicts about once per row of a disordered set.
+    for (const Index* it = first; it != last; ++it) add(*it);
+  } else if constexpr (linear) {
     // A linear formula's self pair contributes (f_i - f_i) c_ii = 0 (its
     // coefficient may not even be finite there: spiky's lapW(0)); the row is
     // sorted, so the pairs before and after i are two plain loops.

@@ -24,6 +24,7 @@ template <int D>
 struct DifferenceGradient {
   static constexpr std::string_view name = "difference", source = "DGAF (thesis)";
   using Setup = NoSetup;
+  static constexpr bool self_pair_vanishes = true;  // m_i gradW_ii = 0
   static Vec<D> coefficient(const auto& p) { return p.m_j() * p.gradW(); }
   static double finish_scale(const Setup&, const auto& row) { return 1.0 / row.rho_i(); }
 };
@@ -73,7 +74,8 @@ struct CorrectedGradient {
     Mat<D> M = Mat<D>::Zero();  ///< L_i^-1
     Mat<D> L;
   };
-  static void setup_pair(Setup& s, const auto& p) { s.M -= (p.V_j() * p.gradW()) * p.rij.transpose(); }
+  static constexpr bool self_pair_vanishes = true;  // V_i gradW_ii = 0
+  static void setup_pair(Setup& s, const auto& p) { s.M -= outer<D, D>(p.V_j() * p.gradW(), p.rij); }
   static void setup_finish(Setup& s, const auto& /*row*/) { s.L = inverse_or_nan<D>(s.M); }
   static Vec<D> coefficient(const auto& p) { return p.V_j() * p.gradW(); }
   static Vec<D> finish(const Setup& s, const auto& /*row*/, const Vec<D>& sum) { return s.L * sum; }

@@ -69,6 +69,7 @@ template <int D>
 struct BrookshawLaplacian {
   static constexpr std::string_view name = "brookshaw", source = "Brookshaw 1985";
   using Setup = NoSetup;
+  static constexpr bool self_pair_vanishes = true;  // r_ii . gradW_ii = 0
   static double coefficient(const auto& p) {
     const Vec<D> g = p.gradW();
     const double h = p.h();

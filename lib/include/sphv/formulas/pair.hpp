@@ -28,6 +28,11 @@
 //                           df . c for a vector field)
 //   undefined_for(kernel)   optional: why the formula has no value for a
 //                           kernel (its values are then NaN)
+//   self_pair_vanishes      optional (default false), for a linear formula:
+//                           true promises that the self pair j = i adds
+//                           exactly +-0 to the setup and to the coefficient
+//                           (every term carries gradW_ii, which is 0 for every
+//                           kernel), so the loop need not find i in the row
 //
 // A pair p offers i, j, rij = r_i - r_j, r2, r(), m_j(), rho_i(), rho_j(),
 // V_j(), h() and the kernel's W_ij(), dW_over_r(), gradW(), lapW(); a row
@@ -147,6 +152,18 @@ struct Pair {
 /// linear does not depend on the kernel).
 template <int D>
 using ProbePair = Pair<D, KernelOf<D, kernel_shape::Poly6>>;
+
+namespace detail {
+/// F::self_pair_vanishes, false if F does not say (pair.hpp).
+template <class F>
+constexpr bool self_pair_vanishes() {
+  if constexpr (requires { F::self_pair_vanishes; })
+    return F::self_pair_vanishes;
+  else
+    return false;
+}
+
+}  // namespace detail
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
