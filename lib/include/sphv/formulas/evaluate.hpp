@@ -181,7 +181,7 @@ auto evaluate_row(const View<D>& v, const K& kernel, std::span<const Value> fiel
   using Sum = std::invoke_result_t<decltype(contribution), const P&>;
   Sum sum = detail::zero<Sum>();
   // A linear formula's pairs exclude i itself; so does every setup.
-  constexpr bool with_self = linear && detail::self_pair_vanishes<F>();
+  constexpr bool with_self = linear && detail::self_pair_vanishes<F, K>();
   auto add = [&](std::size_t j) {
     const P p(row, W, j);
     if constexpr (fused)

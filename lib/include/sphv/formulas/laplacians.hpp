@@ -55,6 +55,10 @@ struct DifferenceLaplacian {
     }
     friend Sums operator*(double df, const Sums& c) { return {df * c.S, df * c.G}; }
   };
+  /// The self pair adds m_i gradW_ii = 0 to grad rho_i and to G, and
+  /// (f_i - f_i) m_i lapW_ii = +-0 to S where lapW(0) is finite.
+  template <class K>
+  static constexpr bool self_pair_vanishes_with = detail::finite_at_zero<K>();
   static void setup_pair(Setup& s, const auto& p) { s.grad_rho += p.m_j() * p.gradW(); }
   static Sums coefficient(const auto& p) { return {p.m_j() * p.lapW(), p.m_j() * p.gradW()}; }
   static double finish(const Setup& s, const auto& row, const Sums& sums) {

@@ -32,7 +32,9 @@
 //                           true promises that the self pair j = i adds
 //                           exactly +-0 to the setup and to the coefficient
 //                           (every term carries gradW_ii, which is 0 for every
-//                           kernel), so the loop need not find i in the row
+//                           kernel), so the loop need not find i in the row;
+//                           or self_pair_vanishes_with<K>, the same for the
+//                           KernelOf K only
 //
 // A pair p offers i, j, rij = r_i - r_j, r2, r(), m_j(), rho_i(), rho_j(),
 // V_j(), h() and the kernel's W_ij(), dW_over_r(), gradW(), lapW(); a row
@@ -154,11 +156,24 @@ template <int D>
 using ProbePair = Pair<D, KernelOf<D, kernel_shape::Poly6>>;
 
 namespace detail {
-/// F::self_pair_vanishes, false if F does not say (pair.hpp).
-template <class F>
+/// F::self_pair_vanishes (or, for kernel K, F::self_pair_vanishes_with<K>);
+/// false if F does not say.
+template <class F, class K = void>
 constexpr bool self_pair_vanishes() {
-  if constexpr (requires { F::self_pair_vanishes; })
+  if constexpr (requires { F::template self_pair_vanishes_with<K>; })
+    return F::template self_pair_vanishes_with<K>;
+  else if constexpr (requires { F::self_pair_vanishes; })
     return F::self_pair_vanishes;
+  else
+    return false;
+}
+
+/// Whether kernel K's W'/r, and so its lapW, is finite at r = 0 (a KernelOf
+/// knows its shape; the run-time Kernel does not say).
+template <class K>
+constexpr bool finite_at_zero() {
+  if constexpr (requires { K::Shape::finite_at_zero; })
+    return K::Shape::finite_at_zero;
   else
     return false;
 }
