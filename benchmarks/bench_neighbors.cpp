@@ -2,6 +2,8 @@
 // three ways on the same particle sets (support/problems.hpp, h/dx = 2):
 //
 //   Neighbors2D/CellList/N    sphv::find_neighbors (uniform grid, cell = h)
+//   Neighbors2D/CellListRefill/N  the same search into one NeighborList kept
+//                             from call to call (a time step's rebuild)
 //   Neighbors2D/KdTree/N      nanoflann k-d tree radius search, same CSR output
 //   Neighbors2D/BruteForce/N  sphv::find_neighbors_brute_force, O(N^2), small N
 //   Neighbors3D/...           the same in 3D
@@ -26,22 +28,31 @@
 namespace sphv::bench {
 namespace {
 
+/// A search writes into its NeighborList argument; a fresh one each call
+/// unless `refill`.
 template <int D>
-using Search = std::function<NeighborList(const ParticleSet<D>&, double)>;
+using Search = std::function<void(const ParticleSet<D>&, double, NeighborList&)>;
 
 template <int D>
-void run_search(benchmark::State& state, const Search<D>& search, bool is_reference) {
+void run_search(benchmark::State& state, const Search<D>& search, bool is_reference, bool refill) {
   const auto n = state.range(0);
   const Problem<D>& p = problem<D>(n);
   NeighborList nl;
-  const double peak = peak_extra_heap_bytes([&] { nl = search(p.ps, p.h); });
+  const double peak = peak_extra_heap_bytes([&] { search(p.ps, p.h, nl); });
   if (!is_reference && (nl.offsets != p.nl.offsets || nl.indices != p.nl.indices)) {
     fail(state, "neighbour list differs from the cell list's");
     return;
   }
+  NeighborList kept;
   for (auto _ : state) {
-    NeighborList r = search(p.ps, p.h);
-    benchmark::DoNotOptimize(r.indices.data());
+    if (refill) {
+      search(p.ps, p.h, kept);
+      benchmark::DoNotOptimize(kept.indices.data());
+    } else {
+      NeighborList r;
+      search(p.ps, p.h, r);
+      benchmark::DoNotOptimize(r.indices.data());
+    }
     benchmark::ClobberMemory();
   }
   const auto pairs = static_cast<double>(nl.pairs());
@@ -62,22 +73,29 @@ void register_dimension(const Config& cfg, const std::vector<std::int64_t>& size
     const char* name;
     Search<D> search;
     bool reference;
+    bool refill;
     const std::vector<std::int64_t>* sizes;
   };
+  const Search<D> cell_list = [](const ParticleSet<D>& ps, double h, NeighborList& out) {
+    find_neighbors(ps, h, out);
+  };
   const Variant variants[] = {
-      {"CellList", [](const ParticleSet<D>& ps, double h) { return find_neighbors(ps, h); }, true,
-       &sizes},
-      {"KdTree", [](const ParticleSet<D>& ps, double h) { return find_neighbors_kdtree(ps, h); },
-       false, &sizes},
+      {"CellList", cell_list, true, false, &sizes},
+      {"CellListRefill", cell_list, false, true, &sizes},
+      {"KdTree",
+       [](const ParticleSet<D>& ps, double h, NeighborList& out) { out = find_neighbors_kdtree(ps, h); },
+       false, false, &sizes},
       {"BruteForce",
-       [](const ParticleSet<D>& ps, double h) { return find_neighbors_brute_force(ps, h); }, false,
-       &brute_sizes},
+       [](const ParticleSet<D>& ps, double h, NeighborList& out) {
+         out = find_neighbors_brute_force(ps, h);
+       },
+       false, false, &brute_sizes},
   };
   for (const auto& v : variants) {
     auto* b = benchmark::RegisterBenchmark(
         family_name(cfg, stage + v.name).c_str(),
-        [search = v.search, ref = v.reference](benchmark::State& s) {
-          run_search<D>(s, search, ref);
+        [search = v.search, ref = v.reference, refill = v.refill](benchmark::State& s) {
+          run_search<D>(s, search, ref, refill);
         });
     configure(b, cfg, *v.sizes, {smoke});
   }

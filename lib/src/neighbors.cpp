@@ -300,10 +300,10 @@ void prefix_sum(BulkVector<std::uint64_t>& a) {
 }
 
 template <int D, bool Wrap>
-NeighborList search(const ParticleSet<D>& ps, const Grid<D>& g, const CellTable<D>& t, double radius) {
+void search(const ParticleSet<D>& ps, const Grid<D>& g, const CellTable<D>& t, double radius,
+            NeighborList& nl) {
   const double r2 = radius * radius;
   const Point<D> period = point<D>(ps.periodic.period);
-  NeighborList nl;
   nl.offsets.resize(ps.size() + 1);
   nl.offsets[0] = 0;
   const Coords<D> xs(t);
@@ -325,20 +325,32 @@ NeighborList search(const ParticleSet<D>& ps, const Grid<D>& g, const CellTable<
     sort_row(row, length);
   });
   if (disagree.load()) throw std::logic_error("neighbour search: counting and filling passes disagree");
-  return nl;
 }
 
 }  // namespace
 
 template <int D>
-NeighborList find_neighbors(const ParticleSet<D>& ps, double radius) {
+void find_neighbors(const ParticleSet<D>& ps, double radius, NeighborList& out) {
   const auto box = cells::scan_bounds(ps);
   check_input(ps, radius, box);
-  if (ps.size() == 0) return {};
+  if (ps.size() == 0) {
+    out.offsets.assign(1, 0);
+    out.indices.clear();
+    return;
+  }
   const Grid<D> g = cells::make_grid<D>(ps, radius, search_reach<D>(), box);
   const CellTable<D> table = cells::bin(ps, g);
-  return ps.has_periodicity() ? search<D, true>(ps, g, table, radius)
-                              : search<D, false>(ps, g, table, radius);
+  if (ps.has_periodicity())
+    search<D, true>(ps, g, table, radius, out);
+  else
+    search<D, false>(ps, g, table, radius, out);
+}
+
+template <int D>
+NeighborList find_neighbors(const ParticleSet<D>& ps, double radius) {
+  NeighborList nl;
+  find_neighbors(ps, radius, nl);
+  return nl;
 }
 
 template <int D>
@@ -378,6 +390,8 @@ NeighborList find_neighbors_brute_force(const ParticleSet<D>& ps, double radius)
 
 template NeighborList find_neighbors<2>(const ParticleSet<2>&, double);
 template NeighborList find_neighbors<3>(const ParticleSet<3>&, double);
+template void find_neighbors<2>(const ParticleSet<2>&, double, NeighborList&);
+template void find_neighbors<3>(const ParticleSet<3>&, double, NeighborList&);
 template NeighborList find_neighbors_brute_force<2>(const ParticleSet<2>&, double);
 template NeighborList find_neighbors_brute_force<3>(const ParticleSet<3>&, double);
 

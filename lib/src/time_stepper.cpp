@@ -167,7 +167,7 @@ void TimeStepper<D>::choose_step() {
 
 template <int D>
 void TimeStepper<D>::refresh() {
-  nl_ = find_neighbors(ps_, W_.h());
+  find_neighbors(ps_, W_.h(), nl_);  // into the last step's storage
   update_density(ps_, nl_, W_);
   std::vector<std::uint8_t> fluid(ps_.size(), 0);
   std::fill(fluid.begin(), fluid.begin() + static_cast<std::ptrdiff_t>(n_fluid_), 1);

@@ -293,6 +293,35 @@ TEST(Neighbors, LargeArraysAreHugePageAligned) {
   EXPECT_EQ(small, (BulkVector<std::uint64_t>{7, 7, 7, 7, 7}));
 }
 
+TEST(Neighbors, RefillIsAFreshSearchByteForByte) {
+  // One list refilled in place, after holding more pairs and fewer, more
+  // particles and fewer, a periodic set, the empty set and a failed search:
+  // each time the fresh search's list, which matches brute force.
+  const auto big = uniform_random<2>(5000, 1.0, 7);
+  const auto small = uniform_random<2>(300, 1.0, 8);
+  auto periodic = uniform_random<2>(2000, 1.0, 9);
+  periodic.periodic.period = Vec<2>(1.0, 1.0);
+  periodic.update_periodicity();
+  const ParticleSet<2> empty;
+  const auto bad = from_points<2>({Vec<2>(0, 0), Vec<2>(INFINITY, 0)});
+  struct Step {
+    const ParticleSet<2>* ps;
+    double h;
+  };
+  NeighborList kept;
+  for (const Step& s : {Step{&big, 0.03}, Step{&big, 0.05}, Step{&small, 0.05}, Step{&big, 0.02},
+                        Step{&periodic, 0.04}, Step{&empty, 0.1}, Step{&small, 0.1}}) {
+    find_neighbors(*s.ps, s.h, kept);
+    EXPECT_TRUE(same(kept, find_neighbors(*s.ps, s.h))) << s.ps->size() << " particles, h = " << s.h;
+    if (s.ps->size() > 0 && s.ps != &periodic) {
+      EXPECT_TRUE(same(kept, find_neighbors_brute_force(*s.ps, s.h)));
+    }
+  }
+  EXPECT_THROW(find_neighbors(bad, 0.1, kept), std::invalid_argument);
+  find_neighbors(big, 0.03, kept);
+  EXPECT_TRUE(same(kept, find_neighbors(big, 0.03)));
+}
+
 TEST(Neighbors, EmptySetAndBadInput) {
   const ParticleSet<2> empty;
   EXPECT_EQ(find_neighbors(empty, 0.1).size(), 0u);

@@ -66,6 +66,16 @@ struct NeighborList {
 template <int D>
 NeighborList find_neighbors(const ParticleSet<D>& ps, double radius);
 
+/// The same search into `out`, whose arrays keep their storage: what a time
+/// step that rebuilds its neighbours wants. The result is the same, byte for
+/// byte, as a fresh search's. A fresh list's arrays are new memory, which
+/// the first write pays for (page faults, and on a VM that hands freed
+/// memory back to its host, the host's faults too: README "Performance").
+/// Bad input throws (as above) before `out` is touched; any later failure
+/// (out of memory) leaves it valid but unspecified.
+template <int D>
+void find_neighbors(const ParticleSet<D>& ps, double radius, NeighborList& out);
+
 /// O(N^2) reference search with the same contract (tests and small-N peer).
 template <int D>
 NeighborList find_neighbors_brute_force(const ParticleSet<D>& ps, double radius);
