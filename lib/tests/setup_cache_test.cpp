@@ -75,12 +75,22 @@ void expect_cache_changes_no_bit(KernelType kernel, double dx) {
   }
 }
 
+// The cached rows skip the self pair explicitly; the direct loop includes it
+// for formulas that declare self_pair_vanishes (formulas/pair.hpp). These
+// tests are what holds that promise: spiky, whose lapW(0) is infinite, is
+// the kernel for which the difference Laplacian must not include it.
 TEST(SetupCache, ChangesNoBit2D) {
   expect_cache_changes_no_bit<2>(KernelType::WendlandC2, 1.0 / 24);
   expect_cache_changes_no_bit<2>(KernelType::Poly6, 1.0 / 16);
+  expect_cache_changes_no_bit<2>(KernelType::Spiky, 1.0 / 16);
+  expect_cache_changes_no_bit<2>(KernelType::Cubic, 1.0 / 16);
+  expect_cache_changes_no_bit<2>(KernelType::Gaussian, 1.0 / 16);
 }
 
-TEST(SetupCache, ChangesNoBit3D) { expect_cache_changes_no_bit<3>(KernelType::Quintic, 1.0 / 8); }
+TEST(SetupCache, ChangesNoBit3D) {
+  expect_cache_changes_no_bit<3>(KernelType::Quintic, 1.0 / 8);
+  expect_cache_changes_no_bit<3>(KernelType::Spiky, 1.0 / 8);
+}
 
 TEST(SetupCache, KeepsTheRowsOfLinearFormulas) {
   const auto system = jittered_box<2>(KernelType::WendlandC2, 1.0 / 16);
