@@ -180,12 +180,12 @@ auto evaluate_row(const View<D>& v, const K& kernel, std::span<const Value> fiel
   };
   using Sum = std::invoke_result_t<decltype(contribution), const P&>;
   Sum sum = detail::zero<Sum>();
-  // A linear formula's pairs exclude i itself; so does every setup.
+  // Whether the loop may run over i itself too (pair.hpp: self_pair_vanishes).
   constexpr bool with_self = linear && detail::self_pair_vanishes<F, K>();
   auto add = [&](std::size_t j) {
     const P p(row, W, j);
     if constexpr (fused)
-      if (with_self || linear || j != i) detail::setup_pair_of<F>(s, p, 0);
+      if (linear || j != i) detail::setup_pair_of<F>(s, p, 0);  // linear: i only if with_self
     sum += contribution(p);
   };
   const Index* const first = v.nl.indices.data() + v.nl.offsets[i];
