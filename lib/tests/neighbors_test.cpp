@@ -313,7 +313,7 @@ TEST(Neighbors, RefillIsAFreshSearchByteForByte) {
                         Step{&periodic, 0.04}, Step{&empty, 0.1}, Step{&small, 0.1}}) {
     find_neighbors(*s.ps, s.h, kept);
     EXPECT_TRUE(same(kept, find_neighbors(*s.ps, s.h))) << s.ps->size() << " particles, h = " << s.h;
-    if (s.ps->size() > 0 && s.ps != &periodic) {
+    if (s.ps->size() > 0) {
       EXPECT_TRUE(same(kept, find_neighbors_brute_force(*s.ps, s.h)));
     }
   }

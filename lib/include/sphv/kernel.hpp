@@ -273,6 +273,7 @@ class Kernel {
   // loop also runs with the run-time kernel (formula::Pair<D, Kernel<D>>),
   // dispatching per call: the values of the r-based functions above.
   static constexpr bool needs_r = true;
+  static constexpr bool finite_at_zero = false;  // not known without the type: assume not
   double W(double r, double /*r2*/) const { return W(r); }
   double dW_over_r(double r, double /*r2*/) const { return dW_over_r(r); }
   double lapW(double r, double /*r2*/) const { return lapW(r); }
@@ -297,6 +298,7 @@ class KernelOf {
  public:
   using Shape = S;
   static constexpr bool needs_r = S::needs_r;
+  static constexpr bool finite_at_zero = S::finite_at_zero;  ///< W'/r, so lapW, at r = 0
   explicit KernelOf(const Kernel<D>& k) : c_(k.constants()) {}
 
   double h() const { return c_.h; }

@@ -27,7 +27,8 @@ template <int D, template <int> class G>
 struct DivergenceOf {
   using Gradient = G<D>;
   using Setup = typename Gradient::Setup;
-  static constexpr bool self_pair_vanishes = detail::self_pair_vanishes<Gradient>();
+  template <class K>
+  static constexpr bool self_pair_vanishes_with = detail::self_pair_vanishes<Gradient, K>();
   static constexpr bool kGradientFinishes = requires(const Setup& s, const Vec<D>& v) {
     Gradient::finish(s, 0, v);
   };

@@ -58,7 +58,7 @@ struct DifferenceLaplacian {
   /// The self pair adds m_i gradW_ii = 0 to grad rho_i and to G, and
   /// (f_i - f_i) m_i lapW_ii = +-0 to S where lapW(0) is finite.
   template <class K>
-  static constexpr bool self_pair_vanishes_with = detail::finite_at_zero<K>();
+  static constexpr bool self_pair_vanishes_with = K::finite_at_zero;
   static void setup_pair(Setup& s, const auto& p) { s.grad_rho += p.m_j() * p.gradW(); }
   static Sums coefficient(const auto& p) { return {p.m_j() * p.lapW(), p.m_j() * p.gradW()}; }
   static double finish(const Setup& s, const auto& row, const Sums& sums) {

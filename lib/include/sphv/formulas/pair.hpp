@@ -156,24 +156,14 @@ template <int D>
 using ProbePair = Pair<D, KernelOf<D, kernel_shape::Poly6>>;
 
 namespace detail {
-/// F::self_pair_vanishes (or, for kernel K, F::self_pair_vanishes_with<K>);
-/// false if F does not say.
-template <class F, class K = void>
+/// F::self_pair_vanishes_with<K> for the KernelOf (or Kernel) K, else
+/// F::self_pair_vanishes; false if F says neither.
+template <class F, class K>
 constexpr bool self_pair_vanishes() {
   if constexpr (requires { F::template self_pair_vanishes_with<K>; })
     return F::template self_pair_vanishes_with<K>;
   else if constexpr (requires { F::self_pair_vanishes; })
     return F::self_pair_vanishes;
-  else
-    return false;
-}
-
-/// Whether kernel K's W'/r, and so its lapW, is finite at r = 0 (a KernelOf
-/// knows its shape; the run-time Kernel does not say).
-template <class K>
-constexpr bool finite_at_zero() {
-  if constexpr (requires { K::Shape::finite_at_zero; })
-    return K::Shape::finite_at_zero;
   else
     return false;
 }
