@@ -29,11 +29,18 @@
 // Undefined (NaN, counted like the corrected gradient's) where the moment
 // matrix L_i^-1 or the d(d+1)/2 x d^2 system for B_i has a condition number
 // above kMomentConditionLimit: too few neighbours, or neighbours on a line.
+//
+// Per particle: B_i by the QR of the d^2 x d(d+1)/2 system (small_qr.hpp),
+// and each condition test decided by norms where they decide it, by the SVD
+// (small_svd.hpp) only in the band where they do not
+// (well_conditioned_by_bounds).
 #include <Eigen/LU>
 #include <algorithm>
+#include <cmath>
 #include <string_view>
 
 #include "sphv/formulas/pair.hpp"
+#include "sphv/formulas/small_qr.hpp"
 #include "sphv/formulas/small_svd.hpp"
 
 namespace sphv {
@@ -60,6 +67,27 @@ namespace detail {
 inline bool well_conditioned(double largest, double smallest, double terms) {
   const double smax = std::max(largest, terms);
   return smax > 0.0 && smallest * kMomentConditionLimit >= smax;
+}
+
+/// well_conditioned(sigma_max, sigma_min, terms) of a matrix with n columns
+/// of full rank, from its Frobenius norm F = ||A||_F and G = ||A^+||_F:
+/// sigma_max lies in [F / sqrt(n), F] and sigma_min in [1 / G, sqrt(n) / G]
+/// (small_qr.hpp). Where every value in those ranges gives the same answer,
+/// that is the answer; otherwise exact_svd() decides, which happens only for
+/// condition numbers within a factor n (1 + kSlack) of kMomentConditionLimit.
+/// kSlack covers the rounding of F and G themselves, about kappa * 1e-16
+/// relative, at most 3e-8 where the bounds decide. G infinite or NaN (R
+/// singular) decides "beyond" or defers to the SVD, as it should.
+template <class ExactSvd>
+bool well_conditioned_by_bounds(double frobenius, double inverse_frobenius, int columns, double terms,
+                                ExactSvd&& exact_svd) {
+  constexpr double kSlack = 1e-6;
+  const double root_n = std::sqrt(static_cast<double>(columns));
+  const double least_sigma_min = 1.0 / inverse_frobenius, most_sigma_min = root_n / inverse_frobenius;
+  const double least_smax = std::max(frobenius / root_n, terms), most_smax = std::max(frobenius, terms);
+  if (least_sigma_min > 0.0 && least_sigma_min * kMomentConditionLimit >= most_smax * (1.0 + kSlack)) return true;
+  if (most_sigma_min * kMomentConditionLimit * (1.0 + kSlack) < least_smax) return false;
+  return exact_svd();
 }
 }  // namespace detail
 
@@ -102,19 +130,27 @@ struct FatehiManzariFamily {
   }
 
   static void setup_finish(Setup& st, const auto& /*row*/) {
-    const auto msvd = small_svd(st.M);
-    if (!detail::well_conditioned(msvd.largest(), msvd.smallest(), st.M_terms)) return;  // B, u stay NaN
-    const Mat<D> L = st.M.inverse();
+    const Mat<D> L = st.M.inverse();  // non-finite where M is singular: the test below fails
+    const bool m_within = detail::well_conditioned_by_bounds(st.M.norm(), L.norm(), D, st.M_terms, [&] {
+      const auto svd = small_svd(st.M);
+      return detail::well_conditioned(svd.largest(), svd.smallest(), st.M_terms);
+    });
+    if (!m_within) return;  // B, u stay NaN
     Moments A = 2.0 * st.P;  // column k: the matrix B_i meets for quadratic k
     if constexpr (kGradientInMoments) A -= 2.0 * st.Q * (L * st.s);
     Eigen::Matrix<double, K, 1> target;
     int k = 0;
     for (int c = 0; c < D; ++c)
       for (int d = c; d < D; ++d, ++k) target[k] = c == d ? 2.0 : 0.0;
-    // Minimum-norm vec(B) with A^T vec(B) = target, by the SVD of A.
-    const auto svd = small_svd(A);
-    if (!detail::well_conditioned(svd.largest(), svd.smallest(), 2.0 * st.P.norm())) return;
-    const Eigen::Matrix<double, D * D, 1> b = svd.min_norm_transposed_solve(target);
+    // Minimum-norm vec(B) with A^T vec(B) = target, by the QR of A.
+    const auto qr = small_qr(A);
+    const double A_terms = 2.0 * st.P.norm();
+    const bool a_within = detail::well_conditioned_by_bounds(A.norm(), qr.inverse_frobenius(), K, A_terms, [&] {
+      const auto svd = small_svd(A);
+      return detail::well_conditioned(svd.largest(), svd.smallest(), A_terms);
+    });
+    if (!a_within) return;
+    const Eigen::Matrix<double, D * D, 1> b = qr.min_norm_transposed_solve(target);
     st.B = Eigen::Map<const Mat<D>>(b.data());
     const Vec<D> t = 2.0 * st.Q.transpose() * b;
     st.u = L.transpose() * t;
