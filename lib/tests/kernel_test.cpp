@@ -134,6 +134,33 @@ TEST_P(KernelCheck, CompileTimeKernelIsTheRunTimeKernel) {
   EXPECT_TRUE(typed_matches_runtime(Kernel<3>(GetParam(), kH3)));
 }
 
+/// gradW is its factor times r_ij, bit for bit, in both kernel forms, from
+/// r = 0 through the support edge and beyond: the consistent Laplacians sum
+/// moments of gradW_over_r (consistent_laplacians.hpp) instead of gradW.
+template <int D>
+::testing::AssertionResult gradient_is_its_factor_times_r(const Kernel<D>& k) {
+  const double h = k.h();
+  ::testing::AssertionResult result = ::testing::AssertionSuccess();
+  visit_kernel(k, [&](const auto& t) {
+    for (int s = 0; s <= 400; ++s) {
+      Vec<D> rij = Vec<D>::Zero();
+      rij[0] = 0.6 * h * s / 370.0;
+      rij[D - 1] += -0.8 * h * s / 370.0;
+      const double r2 = rij.squaredNorm(), r = std::sqrt(r2);
+      if (t.gradW(rij, r, r2) != t.gradW_over_r(r, r2) * rij || k.gradW(rij) != k.gradW_over_r(r, r2) * rij) {
+        result = ::testing::AssertionFailure() << kernel_name(k.type()) << " " << D << "D at r = " << r;
+        return;
+      }
+    }
+  });
+  return result;
+}
+
+TEST_P(KernelCheck, GradientIsItsFactorTimesTheDisplacement) {
+  EXPECT_TRUE(gradient_is_its_factor_times_r(Kernel<2>(GetParam(), kH2)));
+  EXPECT_TRUE(gradient_is_its_factor_times_r(Kernel<3>(GetParam(), kH3)));
+}
+
 INSTANTIATE_TEST_SUITE_P(AllKernels, KernelCheck, ::testing::ValuesIn(kAllKernels),
                          [](const auto& info) {
                            std::string n(kernel_name(info.param));

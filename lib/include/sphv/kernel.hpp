@@ -278,6 +278,10 @@ class Kernel {
   double dW_over_r(double r, double /*r2*/) const { return dW_over_r(r); }
   double lapW(double r, double /*r2*/) const { return lapW(r); }
   Vec<D> gradW(const Vec<D>& rij, double /*r*/, double /*r2*/) const { return gradW(rij); }
+  /// gradW(r_ij) = gradW_over_r(r, r2) r_ij (0 at r = 0 and outside the support).
+  double gradW_over_r(double r, double r2) const {
+    return r2 == 0.0 || r2 >= c_.r2_gradient ? 0.0 : dW_over_r(r);
+  }
 
  private:
   template <class Fn>
@@ -309,10 +313,14 @@ class KernelOf {
   double lapW(double r, double r2) const {
     return inside(S::d2W(c_, r, r2) + (D - 1) * S::dW_over_r(c_, r, r2), r2);
   }
-  Vec<D> gradW(const Vec<D>& rij, double r, double r2) const {
+  Vec<D> gradW(const Vec<D>& rij, double r, double r2) const { return gradW_over_r(r, r2) * rij; }
+  /// gradW's factor: gradW(r_ij) = gradW_over_r(r, r2) r_ij, W'/r within
+  /// the gradient's support (r2_gradient), else 0. At r = 0, where gradW is
+  /// 0, the factor is W'(0)/r's finite limit or 0.
+  double gradW_over_r(double r, double r2) const {
     // W'/r r_ij is 0 at r_ij = 0 where W'/r is finite; spiky's is not.
     const double f = S::dW_over_r(c_, r, r2);
-    return ((S::finite_at_zero || r2 > 0.0) && r2 < c_.r2_gradient ? f : 0.0) * rij;
+    return (S::finite_at_zero || r2 > 0.0) && r2 < c_.r2_gradient ? f : 0.0;
   }
 
  private:

@@ -30,15 +30,19 @@
 // matrix L_i^-1 or the d(d+1)/2 x d^2 system for B_i has a condition number
 // above kMomentConditionLimit: too few neighbours, or neighbours on a line.
 //
+// Per pair: the moment sums as four symmetric tensors (Setup), 16 sums in 2D
+// and 41 in 3D; the weight c_ij from phi_ij = W'/r, without |r_ij|.
 // Per particle: B_i by the QR of the d^2 x d(d+1)/2 system (small_qr.hpp),
 // and each condition test decided by norms where they decide it, by the SVD
 // (small_svd.hpp) only in the band where they do not
 // (well_conditioned_by_bounds).
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string_view>
 
+#include "sphv/formulas/monomials.hpp"
 #include "sphv/formulas/pair.hpp"
 #include "sphv/formulas/small_qr.hpp"
 #include "sphv/formulas/small_svd.hpp"
@@ -99,10 +103,20 @@ struct FatehiManzariFamily {
   static constexpr int K = D * (D + 1) / 2;  ///< basis quadratics y_c y_d, c <= d
   using Moments = Eigen::Matrix<double, D * D, K>;
   struct Setup {
-    Mat<D> M = Mat<D>::Zero();  ///< L_i^-1 = -sum_j V_j gradW_ij r_ij^T
-    Eigen::Matrix<double, D * D, D> Q = Eigen::Matrix<double, D * D, D>::Zero();
-    Moments P = Moments::Zero();
-    Eigen::Matrix<double, D, K> s = Eigen::Matrix<double, D, K>::Zero();
+    // The moment sums as symmetric tensors (monomials.hpp). For a radial
+    // kernel gradW_ij = phi_ij r_ij (phi = W'/r), so with x = r_ij, w_j =
+    // V_j phi_ij and v_j = w_j / |r_ij|^2 every sum of docs/method.md §7 is
+    // one of four, each a symmetric tensor:
+    //   M  = -sum_j w_j x (x) x              (L_i^-1 = -sum V_j gradW r_ij^T)
+    //   Q  =  sum_j v_j x (x) x (x) x        (vec(T_ij) e_ij^T, T = e (x) gradW)
+    //   s  =  sum_j w_j x (x) x (x) x        (y_c y_d gradW, y = -x)
+    //   P  = -sum_j v_j x (x) x (x) x (x) x  (y_c y_d T_ij / |r_ij|)
+    // 16 sums per pair in 2D and 41 in 3D, where the full matrices take 30
+    // and 108. setup_finish unfolds them into the matrices.
+    MonomialVector<D, 2> m2 = MonomialVector<D, 2>::Zero();  ///< sum_j w_j x (x) x
+    MonomialVector<D, 3> q3 = MonomialVector<D, 3>::Zero();  ///< sum_j v_j x (x) x (x) x
+    MonomialVector<D, 3> s3 = MonomialVector<D, 3>::Zero();  ///< sum_j w_j x (x) x (x) x
+    MonomialVector<D, 4> p4 = MonomialVector<D, 4>::Zero();  ///< sum_j v_j x (x) x (x) x (x) x
     Mat<D> B = Mat<D>::Constant(kNaN);
     Vec<D> u = Vec<D>::Constant(kNaN);
     double M_terms = 0.0;  ///< sum_j |V_j gradW_ij r_ij^T|, the size of M's terms
@@ -110,41 +124,80 @@ struct FatehiManzariFamily {
   };
 
   static void setup_pair(Setup& st, const auto& p) {
-    const Vec<D> g = p.gradW();
-    const double r = p.r();
-    const Vec<D> e = p.rij / r;
-    const Vec<D> y = -p.rij;
-    const double V = p.V_j();
-    const Mat<D> T = outer<D, D>(e, g);
-    const Eigen::Map<const Eigen::Matrix<double, D * D, 1>> vecT(T.data());
-    st.M -= outer<D, D>(V * g, p.rij);
-    st.M_terms += V * g.norm() * r;
-    st.Q += outer<D * D, D>(V * vecT, e);
-    int k = 0;
-    for (int c = 0; c < D; ++c)
-      for (int d = c; d < D; ++d, ++k) {
-        const double yy = y[c] * y[d];
-        st.P.col(k) -= (V * yy / r) * vecT;
-        st.s.col(k) += (V * yy) * g;
+    const Vec<D>& x = p.rij;
+    const double w = p.V_j() * p.gradW_over_r();
+    const double v = w / p.r2;
+    const MonomialVector<D, 2> x2 = raise<D, 2>(x, x);
+    const MonomialVector<D, 3> x3 = raise<D, 3>(x2, x);
+    st.m2 += w * x2;
+    st.q3 += v * x3;
+    st.s3 += w * x3;
+    st.p4 += v * raise<D, 4>(x3, x);
+    st.M_terms += std::abs(w) * p.r2;  // |V_j gradW_ij| |r_ij|
+  }
+
+  /// The sums as the matrices of docs/method.md §7: M (D x D), Q (D^2 x D),
+  /// P (D^2 x K), s (D x K), with vec(T) ordered as Eigen stores T.
+  struct Unfolded {
+    Mat<D> M;
+    Eigen::Matrix<double, D * D, D> Q;
+    Moments P;
+    Eigen::Matrix<double, D, K> s;
+  };
+  /// Where each entry of the unfolded matrices (column-major) lives in the
+  /// tensors, computed once at compile time.
+  struct UnfoldIndex {
+    std::array<int, D * D> M{};
+    std::array<int, D * D * D> Q{};
+    std::array<int, D * D * K> P{};
+    std::array<int, D * K> s{};
+  };
+  static constexpr UnfoldIndex kUnfold = [] {
+    using M2 = Monomials<D, 2>;
+    using M3 = Monomials<D, 3>;
+    using M4 = Monomials<D, 4>;
+    UnfoldIndex at;
+    const auto put = [](auto& table, int n, int value) { table[static_cast<std::size_t>(n)] = value; };
+    for (int a = 0; a < D; ++a)
+      for (int b = 0; b < D; ++b) {
+        put(at.M, a + D * b, M2::index({a, b}));
+        for (int c = 0; c < D; ++c) put(at.Q, a + D * b + D * D * c, M3::index({a, b, c}));
       }
+    for (int k = 0; k < K; ++k) {
+      const auto [c, d] = M2::tuples[static_cast<std::size_t>(k)];
+      for (int a = 0; a < D; ++a) {
+        put(at.s, a + D * k, M3::index({a, c, d}));
+        for (int b = 0; b < D; ++b) put(at.P, a + D * b + D * D * k, M4::index({a, b, c, d}));
+      }
+    }
+    return at;
+  }();
+  static Unfolded unfold(const Setup& st) {
+    Unfolded u;
+    for (int n = 0; n < D * D; ++n) u.M.data()[n] = -st.m2[kUnfold.M[static_cast<std::size_t>(n)]];
+    for (int n = 0; n < D * D * D; ++n) u.Q.data()[n] = st.q3[kUnfold.Q[static_cast<std::size_t>(n)]];
+    for (int n = 0; n < D * D * K; ++n) u.P.data()[n] = -st.p4[kUnfold.P[static_cast<std::size_t>(n)]];
+    for (int n = 0; n < D * K; ++n) u.s.data()[n] = st.s3[kUnfold.s[static_cast<std::size_t>(n)]];
+    return u;
   }
 
   static void setup_finish(Setup& st, const auto& /*row*/) {
-    const Mat<D> L = st.M.inverse();  // non-finite where M is singular: the test below fails
-    const bool m_within = detail::well_conditioned_by_bounds(st.M.norm(), L.norm(), D, st.M_terms, [&] {
-      const auto svd = small_svd(st.M);
+    const Unfolded m = unfold(st);
+    const Mat<D> L = m.M.inverse();  // non-finite where M is singular: the test below fails
+    const bool m_within = detail::well_conditioned_by_bounds(m.M.norm(), L.norm(), D, st.M_terms, [&] {
+      const auto svd = small_svd(m.M);
       return detail::well_conditioned(svd.largest(), svd.smallest(), st.M_terms);
     });
     if (!m_within) return;  // B, u stay NaN
-    Moments A = 2.0 * st.P;  // column k: the matrix B_i meets for quadratic k
-    if constexpr (kGradientInMoments) A -= 2.0 * st.Q * (L * st.s);
+    Moments A = 2.0 * m.P;  // column k: the matrix B_i meets for quadratic k
+    if constexpr (kGradientInMoments) A -= 2.0 * m.Q * (L * m.s);
     Eigen::Matrix<double, K, 1> target;
     int k = 0;
     for (int c = 0; c < D; ++c)
       for (int d = c; d < D; ++d, ++k) target[k] = c == d ? 2.0 : 0.0;
     // Minimum-norm vec(B) with A^T vec(B) = target, by the QR of A.
     const auto qr = small_qr(A);
-    const double A_terms = 2.0 * st.P.norm();
+    const double A_terms = 2.0 * m.P.norm();
     const bool a_within = detail::well_conditioned_by_bounds(A.norm(), qr.inverse_frobenius(), K, A_terms, [&] {
       const auto svd = small_svd(A);
       return detail::well_conditioned(svd.largest(), svd.smallest(), A_terms);
@@ -152,17 +205,17 @@ struct FatehiManzariFamily {
     if (!a_within) return;
     const Eigen::Matrix<double, D * D, 1> b = qr.min_norm_transposed_solve(target);
     st.B = Eigen::Map<const Mat<D>>(b.data());
-    const Vec<D> t = 2.0 * st.Q.transpose() * b;
+    const Vec<D> t = 2.0 * m.Q.transpose() * b;
     st.u = L.transpose() * t;
     st.defined = true;
   }
 
   static double coefficient(const Setup& st, const auto& p) {
-    const Vec<D> g = p.gradW();
-    const double r = p.r();
-    const Vec<D> e = p.rij / r;
-    const double BT = e.dot(st.B * g);  // B_i : (e (x) gradW)
-    return -p.V_j() * (2.0 * BT / r + st.u.dot(g));
+    // With gradW = phi x and e = x / r: B_i : T_ij = phi x . B_i x / r and
+    // u_i . gradW = phi u_i . x, so c_ij needs neither r nor e.
+    const Vec<D>& x = p.rij;
+    const double w = p.V_j() * p.gradW_over_r();
+    return -w * (2.0 * x.dot(st.B * x) / p.r2 + st.u.dot(x));
   }
 
   /// NaN where undefined, also for a particle without neighbours (whose sum is empty).

@@ -37,7 +37,8 @@
 //                           KernelOf K only
 //
 // A pair p offers i, j, rij = r_i - r_j, r2, r(), m_j(), rho_i(), rho_j(),
-// V_j(), h() and the kernel's W_ij(), dW_over_r(), gradW(), lapW(); a row
+// V_j(), h() and the kernel's W_ij(), dW_over_r(), gradW(), gradW_over_r()
+// (gradW = gradW_over_r r_ij: every kernel is radial), lapW(); a row
 // offers i, m_i(), rho_i(), x_i().
 //
 // evaluate.hpp runs descriptors; formulas.hpp registers them. Whether the
@@ -144,6 +145,7 @@ struct Pair {
   double W_ij() const { return W.W(r_, r2); }
   double dW_over_r() const { return W.dW_over_r(r_, r2); }  ///< W'(r) / r
   Vec<D> gradW() const { return W.gradW(rij, r_, r2); }    ///< grad_i W(r_ij), zero at r = 0
+  double gradW_over_r() const { return W.gradW_over_r(r_, r2); }  ///< gradW() = gradW_over_r() r_ij
   double lapW() const { return W.lapW(r_, r2); }
 
  private:

@@ -50,15 +50,18 @@ struct SmallQr {
 
   /// ||R^-1||_F = ||A^+||_F: infinite or NaN where R is singular.
   double inverse_frobenius() const {
-    // Column j of X = R^-1 by back substitution, X upper triangular.
+    // Column j of X = R^-1 by back substitution, X upper triangular. Only
+    // the condition test reads it, so the reciprocals of the diagonal
+    // (Cols divisions, not Cols (Cols + 1) / 2) round it once more: harmless.
+    const Eigen::Matrix<double, Cols, 1> inverse_diagonal = R.diagonal().cwiseInverse();
     double sum = 0.0;
     for (int j = 0; j < Cols; ++j) {
       Eigen::Matrix<double, Cols, 1> x = Eigen::Matrix<double, Cols, 1>::Zero();
-      x[j] = 1.0 / R(j, j);
+      x[j] = inverse_diagonal[j];
       for (int i = j - 1; i >= 0; --i) {
         double s = 0.0;
         for (int k = i + 1; k <= j; ++k) s += R(i, k) * x[k];
-        x[i] = -s / R(i, i);
+        x[i] = -s * inverse_diagonal[i];
       }
       sum += x.squaredNorm();
     }
