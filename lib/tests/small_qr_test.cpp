@@ -12,24 +12,14 @@
 #include <cmath>
 #include <random>
 
+#include "random_matrices.hpp"
 #include "sphv/formulas/consistent_laplacians.hpp"
 
 namespace sphv::formula {
 namespace {
 
-template <int R, int C>
-Eigen::Matrix<double, R, C> random_matrix(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::Matrix<double, R, C> m;
-  for (int i = 0; i < R; ++i)
-    for (int j = 0; j < C; ++j) m(i, j) = u(rng);
-  return m;
-}
-
-template <int N>
-Eigen::Matrix<double, N, N> random_orthogonal(std::mt19937& rng) {
-  return Eigen::HouseholderQR<Eigen::Matrix<double, N, N>>(random_matrix<N, N>(rng)).householderQ();
-}
+using test_matrices::random_matrix;
+using test_matrices::random_orthogonal;
 
 /// U diag(sigma) V^T with random orthogonal U, V and sigma from 1 down to
 /// 1/kappa, log-spaced: a matrix whose condition number is kappa.

@@ -12,23 +12,13 @@
 #include <random>
 #include <vector>
 
+#include "random_matrices.hpp"
+
 namespace sphv::formula {
 namespace {
 
-template <int R, int C>
-Eigen::Matrix<double, R, C> random_matrix(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::Matrix<double, R, C> m;
-  for (int i = 0; i < R; ++i)
-    for (int j = 0; j < C; ++j) m(i, j) = u(rng);
-  return m;
-}
-
-/// A random orthogonal matrix (Q of a random matrix's QR).
-template <int N>
-Eigen::Matrix<double, N, N> random_orthogonal(std::mt19937& rng) {
-  return Eigen::HouseholderQR<Eigen::Matrix<double, N, N>>(random_matrix<N, N>(rng)).householderQ();
-}
+using test_matrices::random_matrix;
+using test_matrices::random_orthogonal;
 
 template <int R, int C>
 void agrees_with_eigen(const Eigen::Matrix<double, R, C>& A) {
