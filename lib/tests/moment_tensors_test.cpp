@@ -71,7 +71,7 @@ struct AsWritten {
   Eigen::Matrix<double, D * D, K> P = Eigen::Matrix<double, D * D, K>::Zero();
   Eigen::Matrix<double, D, K> s = Eigen::Matrix<double, D, K>::Zero();
   double M_terms = 0.0;
-  double Q_terms = 0.0, P_terms = 0.0, s_terms = 0.0;  ///< sums of the terms' sizes
+  double Q_terms = 0.0, s_terms = 0.0;  ///< sums of the terms' sizes (P's are M_terms)
 
   void add(const auto& p) {
     const Vec<D> g = p.gradW();
@@ -84,7 +84,6 @@ struct AsWritten {
     M -= V * g * p.rij.transpose();
     M_terms += V * g.norm() * r;
     Q_terms += V * g.norm();
-    P_terms += V * g.norm() * r;
     s_terms += V * g.norm() * r * r;
     Q += V * vecT * e.transpose();
     int k = 0;
@@ -130,7 +129,7 @@ void unfolded_sums_are_the_matrices(KernelType type) {
       ASSERT_GT(ref.M_terms, 0.0);
       ASSERT_LE((u.M - ref.M).norm(), 1e-13 * ref.M_terms) << "i = " << i;
       ASSERT_LE((u.Q - ref.Q).norm(), 1e-13 * ref.Q_terms) << "i = " << i;
-      ASSERT_LE((u.P - ref.P).norm(), 1e-13 * ref.P_terms) << "i = " << i;
+      ASSERT_LE((u.P - ref.P).norm(), 1e-13 * ref.M_terms) << "i = " << i;  // |P's terms| = V |gradW| r
       ASSERT_LE((u.s - ref.s).norm(), 1e-13 * ref.s_terms) << "i = " << i;
       ASSERT_NEAR(st.M_terms, ref.M_terms, 1e-13 * ref.M_terms) << "i = " << i;
     }

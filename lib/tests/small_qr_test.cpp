@@ -1,6 +1,6 @@
 // The consistent Laplacians' small QR (formulas/small_qr.hpp) against Eigen's
 // JacobiSVD, an independent implementation, and the condition test decided
-// by norms (well_conditioned_by_bounds, consistent_laplacians.hpp) against
+// by norms (conditioning_from_bounds, consistent_laplacians.hpp) against
 // the same test decided by singular values, on matrices whose singular
 // values are chosen.
 #include "sphv/formulas/small_qr.hpp"
@@ -10,6 +10,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "random_matrices.hpp"
@@ -23,10 +24,13 @@ using test_matrices::random_orthogonal;
 
 /// U diag(sigma) V^T with random orthogonal U, V and sigma from 1 down to
 /// 1/kappa, log-spaced: a matrix whose condition number is kappa.
+/// With flat = true the spectrum is 1, ..., 1, 1/kappa instead: there the
+/// norm bounds are loosest, and the SVD decides a wider band.
 template <int R, int C>
-Eigen::Matrix<double, R, C> with_condition(double kappa, std::mt19937& rng) {
+Eigen::Matrix<double, R, C> with_condition(double kappa, std::mt19937& rng, bool flat = false) {
   Eigen::Matrix<double, C, 1> sigma;
-  for (int k = 0; k < C; ++k) sigma[k] = std::pow(kappa, -static_cast<double>(k) / (C - 1));
+  for (int k = 0; k < C; ++k)
+    sigma[k] = flat ? (k == C - 1 ? 1.0 / kappa : 1.0) : std::pow(kappa, -static_cast<double>(k) / (C - 1));
   const Eigen::Matrix<double, R, C> U = random_orthogonal<R>(rng).template leftCols<C>();
   return U * sigma.asDiagonal() * random_orthogonal<C>(rng).transpose();
 }
@@ -98,22 +102,29 @@ void bounds_decide_as_the_svd(std::mt19937& rng) {
   for (int e = -100; e <= 100; ++e) kappas.push_back(kMomentConditionLimit * std::pow(10.0, 0.005 * e));
   int consulted = 0;
   for (const double kappa : kappas) {
-    const Eigen::Matrix<double, R, C> A = with_condition<R, C>(kappa, rng);
-    const Eigen::JacobiSVD<Eigen::Matrix<double, R, C>> svd(A);
-    const double largest = svd.singularValues()[0], smallest = svd.singularValues()[C - 1];
-    const double G = small_qr(A).inverse_frobenius();  // as the formulas compute it
-    for (const double terms : {0.0, 0.5 * largest, 10.0 * largest}) {
-      bool asked = false;
-      const bool by_bounds = detail::well_conditioned_by_bounds(A.norm(), G, C, terms, [&] {
-        asked = true;
-        return detail::well_conditioned(largest, smallest, terms);
-      });
-      EXPECT_EQ(by_bounds, detail::well_conditioned(largest, smallest, terms)) << "kappa " << kappa;
-      const double effective = std::max(largest, terms) / smallest;
-      if (asked) {
-        ++consulted;
-        EXPECT_GE(effective, kMomentConditionLimit / (C * (1.0 + 1e-6)) * (1.0 - 1e-6)) << "kappa " << kappa;
-        EXPECT_LE(effective, kMomentConditionLimit * C * (1.0 + 1e-6) * (1.0 + 1e-6)) << "kappa " << kappa;
+    for (const bool flat : {false, true}) {
+      const Eigen::Matrix<double, R, C> A = with_condition<R, C>(kappa, rng, flat);
+      const Eigen::JacobiSVD<Eigen::Matrix<double, R, C>> svd(A);
+      const double largest = svd.singularValues()[0], smallest = svd.singularValues()[C - 1];
+      const double G = small_qr(A).inverse_frobenius();  // as the formulas compute it
+      for (const double terms : {0.0, 0.5 * largest, 10.0 * largest}) {
+        const bool by_svd = detail::well_conditioned(largest, smallest, terms);
+        const auto decided = detail::conditioning_from_bounds(A.norm(), G, C, terms);
+        if (decided) {
+          EXPECT_EQ(*decided, by_svd) << "kappa " << kappa;
+        }
+        const double effective = std::max(largest, terms) / smallest;
+        // The formulas' test (the bounds, else small_svd) agrees with Eigen's
+        // SVD too, except at the limit itself: there both SVDs have sigma_min
+        // only to about kappa * 1e-16 = 1e-8 relative, and rounding decides.
+        if (std::abs(effective / kMomentConditionLimit - 1.0) > 1e-6) {
+          EXPECT_EQ(detail::well_conditioned(A, G, terms), by_svd) << "kappa " << kappa;
+        }
+        if (!decided) {
+          ++consulted;
+          EXPECT_GE(effective, kMomentConditionLimit / (C * (1.0 + 1e-6)) * (1.0 - 1e-6)) << "kappa " << kappa;
+          EXPECT_LE(effective, kMomentConditionLimit * C * (1.0 + 1e-6) * (1.0 + 1e-6)) << "kappa " << kappa;
+        }
       }
     }
   }
@@ -129,16 +140,15 @@ TEST(ConditionBounds, DecideAsTheSvdDoesAtEveryConditionNumber) {
 }
 
 TEST(ConditionBounds, ASingularMatrixIsBeyondTheLimit) {
-  const auto never = [] {
-    ADD_FAILURE() << "the SVD should not be needed";
-    return true;
-  };
   const double inf = std::numeric_limits<double>::infinity();
-  EXPECT_FALSE(detail::well_conditioned_by_bounds(1.0, inf, 3, 0.0, never));
-  EXPECT_FALSE(detail::well_conditioned_by_bounds(0.0, inf, 3, 1.0, never));
-  // A zero matrix with no terms, or a NaN inverse: the SVD decides (it says no).
-  EXPECT_FALSE(detail::well_conditioned_by_bounds(0.0, inf, 3, 0.0, [] { return false; }));
-  EXPECT_FALSE(detail::well_conditioned_by_bounds(1.0, std::nan(""), 3, 0.0, [] { return false; }));
+  EXPECT_EQ(detail::conditioning_from_bounds(1.0, inf, 3, 0.0), std::optional<bool>(false));
+  EXPECT_EQ(detail::conditioning_from_bounds(0.0, inf, 3, 1.0), std::optional<bool>(false));
+  // A zero matrix with no terms, or a NaN inverse: the bounds say nothing,
+  // and the SVD says no.
+  EXPECT_FALSE(detail::conditioning_from_bounds(0.0, inf, 3, 0.0).has_value());
+  EXPECT_FALSE(detail::conditioning_from_bounds(1.0, std::nan(""), 3, 0.0).has_value());
+  const Eigen::Matrix<double, 4, 3> zero = Eigen::Matrix<double, 4, 3>::Zero();
+  EXPECT_FALSE(detail::well_conditioned(zero, small_qr(zero).inverse_frobenius(), 0.0));
 }
 
 }  // namespace

@@ -31,15 +31,6 @@ void agrees_with_eigen(const Eigen::Matrix<double, R, C>& A) {
   // V is orthogonal and A V's columns are orthogonal: A = (A V) V^T.
   EXPECT_LE((s.V.transpose() * s.V - Eigen::Matrix<double, C, C>::Identity()).norm(), 1e-14);
   EXPECT_LE((s.AV * s.V.transpose() - A).norm(), 1e-14 * scale);
-  // The minimum-norm solution of A^T x = t is the pseudo-inverse's.
-  std::mt19937 rng(7);
-  const Eigen::Matrix<double, C, 1> t = random_matrix<C, 1>(rng);
-  const Eigen::Matrix<double, R, C> At = A;
-  const Eigen::JacobiSVD<Eigen::Matrix<double, C, R>> wide(At.transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Matrix<double, R, 1> x_ref = wide.solve(t);
-  const Eigen::Matrix<double, R, 1> x = s.min_norm_transposed_solve(t);
-  EXPECT_LE((x - x_ref).norm(), 1e-12 * x_ref.norm());
-  EXPECT_LE((A.transpose() * x - t).norm(), 1e-12 * t.norm());
 }
 
 TEST(SmallSvd, AgreesWithEigensJacobiSvdOnRandomMatrices) {

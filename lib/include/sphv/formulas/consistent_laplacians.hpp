@@ -35,11 +35,12 @@
 // Per particle: B_i by the QR of the d^2 x d(d+1)/2 system (small_qr.hpp),
 // and each condition test decided by norms where they decide it, by the SVD
 // (small_svd.hpp) only in the band where they do not
-// (well_conditioned_by_bounds).
+// (detail::well_conditioned).
 #include <Eigen/LU>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string_view>
 
 #include "sphv/formulas/monomials.hpp"
@@ -73,25 +74,33 @@ inline bool well_conditioned(double largest, double smallest, double terms) {
   return smax > 0.0 && smallest * kMomentConditionLimit >= smax;
 }
 
-/// well_conditioned(sigma_max, sigma_min, terms) of a matrix with n columns
-/// of full rank, from its Frobenius norm F = ||A||_F and G = ||A^+||_F:
-/// sigma_max lies in [F / sqrt(n), F] and sigma_min in [1 / G, sqrt(n) / G]
+/// well_conditioned(sigma_max, sigma_min, terms) of a matrix with n columns,
+/// from its Frobenius norm F = ||A||_F and G = ||A^+||_F alone: sigma_max
+/// lies in [F / sqrt(n), F] and sigma_min in [1 / G, sqrt(n) / G]
 /// (small_qr.hpp). Where every value in those ranges gives the same answer,
-/// that is the answer; otherwise exact_svd() decides, which happens only for
+/// that is the answer; otherwise none (std::nullopt), which happens only for
 /// condition numbers within a factor n (1 + kSlack) of kMomentConditionLimit.
 /// kSlack covers the rounding of F and G themselves, about kappa * 1e-16
-/// relative, at most 3e-8 where the bounds decide. G infinite or NaN (R
-/// singular) decides "beyond" or defers to the SVD, as it should.
-template <class ExactSvd>
-bool well_conditioned_by_bounds(double frobenius, double inverse_frobenius, int columns, double terms,
-                                ExactSvd&& exact_svd) {
+/// relative, at most 3e-8 where the bounds decide. G infinite (R singular)
+/// decides "beyond" unless A and the terms are all zero; G NaN decides nothing.
+inline std::optional<bool> conditioning_from_bounds(double frobenius, double inverse_frobenius, int columns,
+                                                    double terms) {
   constexpr double kSlack = 1e-6;
   const double root_n = std::sqrt(static_cast<double>(columns));
   const double least_sigma_min = 1.0 / inverse_frobenius, most_sigma_min = root_n / inverse_frobenius;
   const double least_smax = std::max(frobenius / root_n, terms), most_smax = std::max(frobenius, terms);
   if (least_sigma_min > 0.0 && least_sigma_min * kMomentConditionLimit >= most_smax * (1.0 + kSlack)) return true;
   if (most_sigma_min * kMomentConditionLimit * (1.0 + kSlack) < least_smax) return false;
-  return exact_svd();
+  return std::nullopt;
+}
+
+/// Whether matrix A, given ||A^+||_F, is within kMomentConditionLimit: by
+/// the bounds where they decide, by A's SVD (small_svd.hpp) where not.
+template <int Rows, int Cols>
+bool well_conditioned(const Eigen::Matrix<double, Rows, Cols>& A, double inverse_frobenius, double terms) {
+  if (const auto decided = conditioning_from_bounds(A.norm(), inverse_frobenius, Cols, terms)) return *decided;
+  const auto svd = small_svd(A);
+  return well_conditioned(svd.largest(), svd.smallest(), terms);
 }
 }  // namespace detail
 
@@ -184,11 +193,7 @@ struct FatehiManzariFamily {
   static void setup_finish(Setup& st, const auto& /*row*/) {
     const Unfolded m = unfold(st);
     const Mat<D> L = m.M.inverse();  // non-finite where M is singular: the test below fails
-    const bool m_within = detail::well_conditioned_by_bounds(m.M.norm(), L.norm(), D, st.M_terms, [&] {
-      const auto svd = small_svd(m.M);
-      return detail::well_conditioned(svd.largest(), svd.smallest(), st.M_terms);
-    });
-    if (!m_within) return;  // B, u stay NaN
+    if (!detail::well_conditioned(m.M, L.norm(), st.M_terms)) return;  // B, u stay NaN
     Moments A = 2.0 * m.P;  // column k: the matrix B_i meets for quadratic k
     if constexpr (kGradientInMoments) A -= 2.0 * m.Q * (L * m.s);
     Eigen::Matrix<double, K, 1> target;
@@ -197,12 +202,7 @@ struct FatehiManzariFamily {
       for (int d = c; d < D; ++d, ++k) target[k] = c == d ? 2.0 : 0.0;
     // Minimum-norm vec(B) with A^T vec(B) = target, by the QR of A.
     const auto qr = small_qr(A);
-    const double A_terms = 2.0 * m.P.norm();
-    const bool a_within = detail::well_conditioned_by_bounds(A.norm(), qr.inverse_frobenius(), K, A_terms, [&] {
-      const auto svd = small_svd(A);
-      return detail::well_conditioned(svd.largest(), svd.smallest(), A_terms);
-    });
-    if (!a_within) return;
+    if (!detail::well_conditioned(A, qr.inverse_frobenius(), 2.0 * m.P.norm())) return;
     const Eigen::Matrix<double, D * D, 1> b = qr.min_norm_transposed_solve(target);
     st.B = Eigen::Map<const Mat<D>>(b.data());
     const Vec<D> t = 2.0 * m.Q.transpose() * b;

@@ -15,7 +15,7 @@
 // sigma_min in [1 / ||A^+||_F, sqrt(n) / ||A^+||_F] (from ||A||_F^2 =
 // sum sigma_k^2 and ||A^+||_F^2 = sum sigma_k^-2). The condition test is
 // decided by these bounds wherever they decide it, and by the SVD
-// (small_svd.hpp) only where they do not (well_conditioned_by_bounds in
+// (small_svd.hpp) only where they do not (detail::well_conditioned in
 // consistent_laplacians.hpp): the QR takes
 // about a fifth of the one-sided Jacobi's time at these sizes, whose
 // rotations are a chain of dependent square roots and divisions.

@@ -1,7 +1,9 @@
 #pragma once
-// The SVD of the consistent Laplacians' small per-particle systems
-// (consistent_laplacians.hpp): a D^2 x D(D+1)/2 matrix per particle, 4 x 3
-// in 2D and 9 x 6 in 3D, a million times per call.
+// The SVD of the consistent Laplacians' small per-particle matrices
+// (consistent_laplacians.hpp): M_i (D x D) and the D^2 x D(D+1)/2 system for
+// B_i, 4 x 3 in 2D and 9 x 6 in 3D. Since 0.2 the formulas solve for B_i by
+// a QR (small_qr.hpp) and call this only where norm bounds cannot decide
+// their condition test, within a factor of the limit.
 //
 // One-sided (Hestenes) Jacobi: rotate pairs of columns of A until every pair
 // is orthogonal; then A V = U Sigma, the columns' norms are the singular
@@ -24,12 +26,6 @@ struct SmallSvd {
   Eigen::Matrix<double, Cols, 1> sigma;  ///< unsorted: sigma_k = |column k of AV|
   double largest() const { return sigma.maxCoeff(); }
   double smallest() const { return sigma.minCoeff(); }
-
-  /// The minimum-norm x with A^T x = t, for A of full column rank:
-  /// x = U Sigma^-1 V^T t = (A V) Sigma^-2 (V^T t).
-  Eigen::Matrix<double, Rows, 1> min_norm_transposed_solve(const Eigen::Matrix<double, Cols, 1>& t) const {
-    return AV * (V.transpose() * t).cwiseQuotient(sigma.cwiseProduct(sigma));
-  }
 };
 
 /// Sweeps until no pair of columns has |a_p . a_q| > sqrt(Rows) eps |a_p| |a_q|
