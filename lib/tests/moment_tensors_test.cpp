@@ -3,13 +3,16 @@
 // against counting and direct products, and the unfolded sums against the
 // matrices of docs/method.md §7 summed as written there, pair by pair, from
 // gradW, e_ij and y = r_j - r_i (an independent computation of the same
-// numbers, in the form the formula is stated in).
+// numbers, in the form the formula is stated in). The corrected gradient's
+// moment matrix, summed on and above its diagonal only (gradients.hpp),
+// against the same full sum.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "sphv/formulas/consistent_laplacians.hpp"
 #include "sphv/formulas/evaluate.hpp"
+#include "sphv/formulas/gradients.hpp"
 #include "sphv/formulas/monomials.hpp"
 #include "sphv/layout.hpp"
 #include "sphv/neighbors.hpp"
@@ -115,13 +118,18 @@ void unfolded_sums_are_the_matrices(KernelType type) {
     for (std::size_t i = 0; i < ps.size(); i += 7) {
       const Row<D> row(view, i);
       typename F::Setup st{};
+      typename CorrectedGradient<D>::Setup bonet_lok{};
       AsWritten<D> ref;
       for (Index j : nl.row(i)) {
         if (j == i) continue;
         const Pair<D, KK, false> p(row, kernel, j);
         F::setup_pair(st, p);
+        CorrectedGradient<D>::setup_pair(bonet_lok, p);
         ref.add(p);
       }
+      CorrectedGradient<D>::setup_finish(bonet_lok, row);
+      ASSERT_EQ(bonet_lok.M, bonet_lok.M.transpose()) << "i = " << i;
+      ASSERT_LE((bonet_lok.M - ref.M).norm(), 1e-13 * ref.M_terms) << "i = " << i;
       const auto u = F::unfold(st);
       // Each sum to round-off of the sum of its terms' sizes: a few
       // products and adds per entry, up to 54 entries (3D P), so 1e-13

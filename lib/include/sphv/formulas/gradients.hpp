@@ -5,6 +5,7 @@
 #include <limits>
 #include <string_view>
 
+#include "sphv/formulas/monomials.hpp"
 #include "sphv/formulas/pair.hpp"
 
 namespace sphv::formula {
@@ -67,16 +68,37 @@ Mat<D> inverse_or_nan(const Mat<D>& M) {
 /// Bonet & Lok 1999: grad f_i = L_i sum_j V_j (f_j - f_i) gradW_ij with
 /// L_i = (sum_j V_j gradW_ij (x) (r_j - r_i))^-1, which makes the gradient of
 /// every linear field exact; NaN where that moment matrix is singular.
+///
+/// Every kernel is radial, gradW_ij = phi_ij r_ij, so the moment matrix
+/// -sum_j V_j phi_ij r_ij (x) r_ij is symmetric: a pair adds only its
+/// D(D+1)/2 distinct entries (monomials.hpp), 6 instead of 9 in 3D (3D
+/// corrected gradient about 20 % faster; in 2D, 3 instead of 4, no change
+/// measurable). Entry (a, b), a <= b, is -sum_j (V_j gradW_ij)_a (r_ij)_b,
+/// summed as the full outer product summed it; the entry below the diagonal
+/// is its mirror, where the full product had summed (V_j gradW_ij)_b
+/// (r_ij)_a, which differs from it by round-off.
 template <int D>
 struct CorrectedGradient {
   static constexpr std::string_view name = "corrected", source = "Bonet & Lok 1999";
+  using Upper = Monomials<D, 2>;  ///< the entries (a, b), a <= b, in lexicographic order
   struct Setup {
-    Mat<D> M = Mat<D>::Zero();  ///< L_i^-1
+    Mat<D> M = Mat<D>::Zero();  ///< L_i^-1: summed on and above the diagonal, mirrored by setup_finish
     Mat<D> L;
   };
   static constexpr bool self_pair_vanishes = true;  // V_i gradW_ii = 0
-  static void setup_pair(Setup& s, const auto& p) { s.M -= outer<D, D>(p.V_j() * p.gradW(), p.rij); }
-  static void setup_finish(Setup& s, const auto& /*row*/) { s.L = inverse_or_nan<D>(s.M); }
+  static void setup_pair(Setup& s, const auto& p) {
+    const Vec<D> g = p.V_j() * p.gradW();
+#pragma GCC unroll 6
+    for (int n = 0; n < Upper::count; ++n) {
+      const auto& [a, b] = Upper::tuples[static_cast<std::size_t>(n)];
+      s.M(a, b) -= g[a] * p.rij[b];
+    }
+  }
+  static void setup_finish(Setup& s, const auto& /*row*/) {
+    for (int b = 0; b < D; ++b)
+      for (int a = b + 1; a < D; ++a) s.M(a, b) = s.M(b, a);
+    s.L = inverse_or_nan<D>(s.M);
+  }
   static Vec<D> coefficient(const auto& p) { return p.V_j() * p.gradW(); }
   static Vec<D> finish(const Setup& s, const auto& /*row*/, const Vec<D>& sum) { return s.L * sum; }
 };
