@@ -70,13 +70,13 @@ Mat<D> inverse_or_nan(const Mat<D>& M) {
 /// every linear field exact; NaN where that moment matrix is singular.
 ///
 /// Every kernel is radial, gradW_ij = phi_ij r_ij, so the moment matrix
-/// -sum_j V_j phi_ij r_ij (x) r_ij is symmetric: a pair adds only its
-/// D(D+1)/2 distinct entries (monomials.hpp), 6 instead of 9 in 3D (3D
-/// corrected gradient about 20 % faster; in 2D, 3 instead of 4, no change
-/// measurable). Entry (a, b), a <= b, is -sum_j (V_j gradW_ij)_a (r_ij)_b,
-/// summed as the full outer product summed it; the entry below the diagonal
-/// is its mirror, where the full product had summed (V_j gradW_ij)_b
-/// (r_ij)_a, which differs from it by round-off.
+/// -sum_j V_j phi_ij r_ij (x) r_ij is symmetric: a 3D pair adds only its 6
+/// entries on and above the diagonal (monomials.hpp) instead of 9, and the
+/// 3D corrected gradient is about 20 % faster (2D: see setup_pair). Entry
+/// (a, b), a <= b, is -sum_j (V_j gradW_ij)_a (r_ij)_b, summed as the full
+/// outer product summed it; the entry below the diagonal is its mirror,
+/// where the full product had summed (V_j gradW_ij)_b (r_ij)_a, which
+/// differs from it by round-off.
 template <int D>
 struct CorrectedGradient {
   static constexpr std::string_view name = "corrected", source = "Bonet & Lok 1999";
@@ -88,10 +88,17 @@ struct CorrectedGradient {
   static constexpr bool self_pair_vanishes = true;  // V_i gradW_ii = 0
   static void setup_pair(Setup& s, const auto& p) {
     const Vec<D> g = p.V_j() * p.gradW();
+    if constexpr (D == 2) {
+      // All four entries, the same products for the upper three: two SSE2
+      // multiply-subtracts, where three entries compiled to 5 % slower code
+      // (2D 10^6, interleaved runs). setup_finish overwrites the fourth.
+      s.M -= outer<D, D>(g, p.rij);
+    } else {
 #pragma GCC unroll 6
-    for (int n = 0; n < Upper::count; ++n) {
-      const auto& [a, b] = Upper::tuples[static_cast<std::size_t>(n)];
-      s.M(a, b) -= g[a] * p.rij[b];
+      for (int n = 0; n < Upper::count; ++n) {
+        const auto& [a, b] = Upper::tuples[static_cast<std::size_t>(n)];
+        s.M(a, b) -= g[a] * p.rij[b];
+      }
     }
   }
   static void setup_finish(Setup& s, const auto& /*row*/) {
