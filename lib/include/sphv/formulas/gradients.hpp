@@ -89,9 +89,9 @@ struct CorrectedGradient {
   static void setup_pair(Setup& s, const auto& p) {
     const Vec<D> g = p.V_j() * p.gradW();
     if constexpr (D == 2) {
-      // All four entries, the same products for the upper three: two SSE2
-      // multiply-subtracts, where three entries compiled to 5 % slower code
-      // (2D 10^6, interleaved runs). setup_finish overwrites the fourth.
+      // All four entries, the same products for the upper three: adding
+      // only three measured 5 % slower (2D 10^6, interleaved runs).
+      // setup_finish overwrites the fourth.
       s.M -= outer<D, D>(g, p.rij);
     } else {
 #pragma GCC unroll 6
