@@ -49,9 +49,21 @@ struct SymmetricGradient {
 /// default threshold (D eps relative to the largest pivot) and inverts.
 inline constexpr double kClearlyInvertible = 1e-8;
 
+namespace detail {
+/// The inverse by Eigen's full-pivoting LU, or NaN entries where it finds M
+/// singular: the rare path of inverse_or_nan and symmetric_inverse_or_nan,
+/// out of line so that their closed form stays small where it is inlined.
+template <int D>
+[[gnu::noinline]] Mat<D> inverse_by_full_pivot_lu(const Mat<D>& M) {
+  Eigen::FullPivLU<Mat<D>> lu(M);
+  lu.setThreshold(std::numeric_limits<double>::epsilon() * D);  // Eigen's default, set explicitly
+  return lu.isInvertible() ? Mat<D>(lu.inverse()) : Mat<D>::Constant(kNaN);
+}
+}  // namespace detail
+
 /// L = M^-1, or NaN entries where M is singular.
 template <int D>
-Mat<D> inverse_or_nan(const Mat<D>& M) {
+inline Mat<D> inverse_or_nan(const Mat<D>& M) {
   const double scale = M.cwiseAbs().maxCoeff();
   double scale_d = scale;
   for (int k = 1; k < D; ++k) scale_d *= scale;
@@ -60,9 +72,29 @@ Mat<D> inverse_or_nan(const Mat<D>& M) {
   bool invertible = false;
   M.computeInverseAndDetWithCheck(inv, det, invertible, kClearlyInvertible * scale_d);
   if (invertible) return inv;
-  Eigen::FullPivLU<Mat<D>> lu(M);
-  lu.setThreshold(std::numeric_limits<double>::epsilon() * D);  // Eigen's default, set explicitly
-  return lu.isInvertible() ? Mat<D>(lu.inverse()) : Mat<D>::Constant(kNaN);
+  return detail::inverse_by_full_pivot_lu<D>(M);
+}
+
+/// inverse_or_nan<2> of the symmetric matrix [a b; b d], bit for bit, from
+/// its three entries in registers. The 2D corrected gradient's moment matrix
+/// is mirrored entry by entry; inverse_or_nan then read it back in 16-byte
+/// pairs, which waited on those 8-byte stores (a failed store-to-load
+/// forwarding): `perf` put a third of the finish there, and the finish at a
+/// quarter of the 2D corrected divergence. Forcing inverse_or_nan inline, or
+/// mirroring into a local copy, left the matrix on the stack and the stall.
+inline Mat<2> symmetric_inverse_or_nan(double a, double b, double d) {
+  // Eigen's 2 x 2 determinant, threshold and inverse (InverseImpl.h), in its order.
+  const double scale = std::max(std::max(std::abs(a), std::abs(b)), std::abs(d));
+  const double det = a * d - b * b;
+  if (!(std::abs(det) > kClearlyInvertible * (scale * scale))) {
+    Mat<2> M;
+    M << a, b, b, d;
+    return detail::inverse_by_full_pivot_lu<2>(M);
+  }
+  const double inv = 1.0 / det;
+  Mat<2> L;
+  L << d * inv, -b * inv, -b * inv, a * inv;
+  return L;
 }
 
 /// Bonet & Lok 1999: grad f_i = L_i sum_j V_j (f_j - f_i) gradW_ij with
@@ -102,9 +134,14 @@ struct CorrectedGradient {
     }
   }
   static void setup_finish(Setup& s, const auto& /*row*/) {
-    for (int b = 0; b < D; ++b)
-      for (int a = b + 1; a < D; ++a) s.M(a, b) = s.M(b, a);
-    s.L = inverse_or_nan<D>(s.M);
+    if constexpr (D == 2) {
+      s.M(1, 0) = s.M(0, 1);
+      s.L = symmetric_inverse_or_nan(s.M(0, 0), s.M(0, 1), s.M(1, 1));
+    } else {
+      for (int b = 0; b < D; ++b)
+        for (int a = b + 1; a < D; ++a) s.M(a, b) = s.M(b, a);
+      s.L = inverse_or_nan<D>(s.M);
+    }
   }
   static Vec<D> coefficient(const auto& p) { return p.V_j() * p.gradW(); }
   static Vec<D> finish(const Setup& s, const auto& /*row*/, const Vec<D>& sum) { return s.L * sum; }
