@@ -14,8 +14,34 @@ results=results
 # The study alternates parallel operator loops with serial bookkeeping;
 # passive waiting keeps idle OpenMP workers from spinning on shared cores.
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+# The study's cases run on one MPI rank per core when the build has MPI (the
+# PETSc build) and mpirun works: the groups of cases are dealt out as ranks
+# ask for them, and rank 0 writes results byte-identical (cmp) to one process's
+# (README, "Verification studies"). The cases are mostly serial (SPQR, CGNR's
+# bookkeeping), so two ranks of one thread beat one process of two threads.
+# SPHV_MAIN_RANKS=1 runs one process; SPHV_MAIN_RANKS=N asks for N ranks.
+ranks=${SPHV_MAIN_RANKS:-$(nproc)}
+if ! [[ "$ranks" =~ ^[1-9][0-9]*$ ]]; then
+  echo "main job: SPHV_MAIN_RANKS must be a positive integer, not '$ranks'" >&2
+  exit 2
+fi
+launch=("$build/verification/sphv")
+if [ "$ranks" -gt 1 ] && grep -q '^SPHV_WITH_PETSC:BOOL=ON' "$build/CMakeCache.txt" 2>/dev/null &&
+  command -v mpirun > /dev/null; then
+  mpi=(mpirun -n "$ranks")
+  if [ "$(id -u)" -eq 0 ]; then mpi+=(--allow-run-as-root); fi
+  if [ "$ranks" -gt "$(nproc)" ]; then mpi+=(--oversubscribe); fi
+  # A launcher that cannot start ranks here (no shared memory, a container
+  # without a process manager) is found in a second, not after the study.
+  if timeout 60 "${mpi[@]}" true > /dev/null 2>&1; then
+    launch=(env OMP_NUM_THREADS=1 "${mpi[@]}" "$build/verification/sphv")
+    echo "main job: the default study on $ranks MPI ranks (SPHV_MAIN_RANKS=1 for one process)"
+  else
+    echo "main job: mpirun cannot start $ranks ranks here; the study runs in one process" >&2
+  fi
+fi
 status=0
-"$build/verification/sphv" verify --out "$results" --no-tables --check || status=$?
+"${launch[@]}" verify --out "$results" --no-tables --check || status=$?
 if [ "$status" -ne 0 ] && [ "$status" -ne 4 ]; then exit "$status"; fi
 echo "main job: wrote $results/results.csv and $results/results.json"
 /usr/bin/python3 reports/thesis_case_field.py --sphv "$build/verification/sphv" \

@@ -186,9 +186,15 @@ void report(const Study& study, const StudyRun& res, const VerifyOptions& o, nlo
   if (!o.quiet && !o.no_tables) print_convergence_tables(std::cout, res.rows);
   if (!o.quiet || o.check) print_check_summary(std::cout, checks, o.all_checks ? false : true);
   if (o.profile) print_profile(std::cout, study, res);
-  std::cerr << fmt::format("sphv verify: {} rows in {:.1f} s; wrote {} and {}\n", res.rows.size(),
-                           res.seconds, (dir / "results.csv").string(),
-                           (dir / "results.json").string());
+  // A merged run's seconds are its parts' sum (docs/formats.md §4.2); the
+  // slowest part is what a user waited for on ranks run side by side.
+  const std::string took =
+      res.part_seconds.size() > 1
+          ? fmt::format("{:.1f} s summed over {} parts, the slowest {:.1f} s", res.seconds, res.part_seconds.size(),
+                        *std::max_element(res.part_seconds.begin(), res.part_seconds.end()))
+          : fmt::format("{:.1f} s", res.seconds);
+  std::cerr << fmt::format("sphv verify: {} rows in {}; wrote {} and {}\n", res.rows.size(), took,
+                           (dir / "results.csv").string(), (dir / "results.json").string());
 
   const std::filesystem::path base = baseline_path(o.baselines, study.name);
   if (o.update_baselines) {
