@@ -53,7 +53,10 @@ def _summary(doc, rows, series, figures, source_path, command, build, pages):
            f"{studies}). Every verdict, order and ranking here is the harness's (`sphv verify`, written to "
            "results.json); this page only lays them out. Do not edit: regenerate.", ""]
     if build:
-        out += ["Results made by sphv " + ", ".join(f"{k} {v}" for k, v in sorted(build.items())) + ".", ""]
+        # threads is per process: a run on MPI ranks says how many (run.ranks).
+        ranks = doc.get("run", {}).get("ranks")
+        out += ["Results made by sphv " + ", ".join(f"{k} {v}" for k, v in sorted(build.items()))
+                + (f", on {ranks} MPI ranks" if ranks else "") + ".", ""]
     for op, (path, _) in figures:
         out += [f"![{op}: error against dx]({path})", ""]
     if figures:

@@ -86,6 +86,22 @@ class GenerateFromSynthetic(unittest.TestCase):
             with open(os.path.join(self.out, fig), "rb") as f:
                 self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n", fig)
 
+    def test_provenance_names_the_ranks_of_a_run_on_several(self):
+        self.assertIn("Results made by sphv commit synthetic.", self.md)   # one process: no ranks
+        results = os.path.join(self.tmp, "results-ranks")
+        synthetic.write_results(results, self.rows)
+        path = os.path.join(results, "results.json")
+        with open(path, encoding="utf-8") as f:
+            doc = json.load(f)
+        doc["run"] = {"ranks": 3, "seconds": 1.0}
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(doc, f)
+        out = os.path.join(self.tmp, "out-ranks")
+        proc = run_generator("--results", results, "--benchmarks", self.bench, "--out", out)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        with open(os.path.join(out, "convergence.md"), encoding="utf-8") as f:
+            self.assertIn("Results made by sphv commit synthetic, on 3 MPI ranks.", f.read())
+
     def test_checks_are_rendered_as_results_json_counts_them(self):
         self.assertIn("**Theory checks: all 2 pass** — 22 cases passed, 2 not applicable", self.md)
         self.assertIn("3 excluded", self.md)
