@@ -17,8 +17,9 @@ export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 # The study's cases run on one MPI rank per core when the build has MPI (the
 # PETSc build) and mpirun works: the groups of cases are dealt out as ranks
 # ask for them, and rank 0 writes results byte-identical (cmp) to one process's
-# (README, "Verification studies"). The cases are mostly serial (SPQR, CGNR's
-# bookkeeping), so two ranks of one thread beat one process of two threads.
+# (README, "Two commands"). One process of two threads keeps about 1.4 cores
+# busy (most of the study is its projection cases: SPQR, CGNR), so two ranks
+# of one thread each finish it sooner: 56 s against 97 s on 2 cores.
 # SPHV_MAIN_RANKS=1 runs one process; SPHV_MAIN_RANKS=N asks for N ranks.
 ranks=${SPHV_MAIN_RANKS:-$(nproc)}
 if ! [[ "$ranks" =~ ^[1-9][0-9]*$ ]]; then
@@ -26,19 +27,27 @@ if ! [[ "$ranks" =~ ^[1-9][0-9]*$ ]]; then
   exit 2
 fi
 launch=("$build/verification/sphv")
-if [ "$ranks" -gt 1 ] && grep -q '^SPHV_WITH_PETSC:BOOL=ON' "$build/CMakeCache.txt" 2>/dev/null &&
-  command -v mpirun > /dev/null; then
+if [ "$ranks" -gt 1 ] && ! grep -q '^SPHV_WITH_PETSC:BOOL=ON' "$build/CMakeCache.txt" 2>/dev/null; then
+  echo "main job: $build has no MPI (SPHV_WITH_PETSC=OFF); the study runs in one process"
+elif [ "$ranks" -gt 1 ] && ! command -v mpirun > /dev/null; then
+  echo "main job: no mpirun on PATH; the study runs in one process"
+elif [ "$ranks" -gt 1 ]; then
   mpi=(mpirun -n "$ranks")
   if [ "$(id -u)" -eq 0 ]; then mpi+=(--allow-run-as-root); fi
   if [ "$ranks" -gt "$(nproc)" ]; then mpi+=(--oversubscribe); fi
-  # A launcher that cannot start ranks here (no shared memory, a container
-  # without a process manager) is found in a second, not after the study.
-  if timeout 60 "${mpi[@]}" true > /dev/null 2>&1; then
+  # Ranks that cannot start or talk here (no shared memory, a container
+  # without a process manager) are found by the quick study on them (a few
+  # seconds), not after the default one.
+  probe=$(mktemp -d)
+  trap 'rm -rf "$probe"' EXIT
+  if timeout 120 env OMP_NUM_THREADS=1 "${mpi[@]}" "$build/verification/sphv" verify --study quick \
+    --quiet --no-tables --out "$probe" > /dev/null 2>&1; then
     launch=(env OMP_NUM_THREADS=1 "${mpi[@]}" "$build/verification/sphv")
     echo "main job: the default study on $ranks MPI ranks (SPHV_MAIN_RANKS=1 for one process)"
   else
-    echo "main job: mpirun cannot start $ranks ranks here; the study runs in one process" >&2
+    echo "main job: the quick study failed on $ranks MPI ranks here; the study runs in one process" >&2
   fi
+  rm -rf "$probe"
 fi
 status=0
 "${launch[@]}" verify --out "$results" --no-tables --check || status=$?
