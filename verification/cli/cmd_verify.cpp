@@ -123,6 +123,12 @@ nlohmann::json case_seconds_json(const Study& study, const StudyRun& res) {
   return out;
 }
 
+/// The wall seconds of a merged run's slowest part (a user's wait on ranks
+/// run side by side), or of the whole run in one process.
+double slowest_part_seconds(const StudyRun& res) {
+  return res.part_seconds.empty() ? res.seconds : *std::max_element(res.part_seconds.begin(), res.part_seconds.end());
+}
+
 /// --profile: where the time went, slowest cases first, and by kind and operator.
 void print_profile(std::ostream& out, const Study& study, const StudyRun& res) {
   constexpr std::size_t kShown = 15;
@@ -146,8 +152,7 @@ void print_profile(std::ostream& out, const Study& study, const StudyRun& res) {
     out << fmt::format("  parts (ranks or shards): {:.1f} s each, the slowest {:.1f} s over the mean; "
                        "gathering and merging them on rank 0: {:.1f} s\n",
                        fmt::join(res.part_seconds, " s, "),
-                       *std::max_element(res.part_seconds.begin(), res.part_seconds.end()) -
-                           res.seconds / static_cast<double>(res.part_seconds.size()),
+                       slowest_part_seconds(res) - res.seconds / static_cast<double>(res.part_seconds.size()),
                        res.merge_seconds);
   out << fmt::format("  {:>9}  {:>6}  {}\n", "seconds", "share", "slowest cases");
   for (std::size_t r = 0; r < order.size() && r < kShown; ++r)
@@ -191,7 +196,7 @@ void report(const Study& study, const StudyRun& res, const VerifyOptions& o, nlo
   const std::string took =
       res.part_seconds.size() > 1
           ? fmt::format("{:.1f} s summed over {} parts, the slowest {:.1f} s", res.seconds, res.part_seconds.size(),
-                        *std::max_element(res.part_seconds.begin(), res.part_seconds.end()))
+                        slowest_part_seconds(res))
           : fmt::format("{:.1f} s", res.seconds);
   std::cerr << fmt::format("sphv verify: {} rows in {}; wrote {} and {}\n", res.rows.size(), took,
                            (dir / "results.csv").string(), (dir / "results.json").string());
