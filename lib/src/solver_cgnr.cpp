@@ -12,6 +12,12 @@
 // ALL particles (the minimum-norm solution); rounding adds a small constant,
 // and project() removes the fluid mean anyway (Eigen's
 // LeastSquaresConjugateGradient, preconditioned, would not even be minimum-norm).
+//
+// A^T is stored as its own row-major matrix: Eigen computes A^T r from a
+// row-major A as a serial scatter, and from a row-major A^T as a row-parallel
+// gather (OpenMP). The two sum every entry of A^T r in the same order, from
+// the same products, so the bits do not depend on the copy nor on the thread
+// count; the copy costs A's memory once more.
 #include <cmath>
 
 #include "solver_impl.hpp"
@@ -26,8 +32,11 @@ class Cgnr final : public Solver {
 
  protected:
   void do_compute(const SparseMatrixR& A, SolverReport& r) override {
-    r.memory_bytes = 4 * static_cast<std::size_t>(A.rows()) * sizeof(double);
-    r.memory_method = "estimate: 4 work vectors of N doubles (A^T A is not formed)";
+    At_ = A.transpose();
+    const auto nnz = static_cast<std::size_t>(At_.nonZeros());
+    r.memory_bytes = 4 * static_cast<std::size_t>(A.rows()) * sizeof(double) + nnz * (sizeof(double) + sizeof(int)) +
+                     static_cast<std::size_t>(At_.outerSize() + 1) * sizeof(int);
+    r.memory_method = "estimate: 4 work vectors of N doubles and the stored A^T (A^T A is not formed)";
   }
 
   Outcome do_solve(const Eigen::VectorXd& b, Eigen::VectorXd& q, SolverReport& rep) override {
@@ -36,7 +45,7 @@ class Cgnr final : public Solver {
     const double tol = options().tolerance;
     const double b_norm = b.norm();
     Eigen::VectorXd r = b - A * q;  // q: zero or the caller's guess
-    Eigen::VectorXd s = A.transpose() * r;
+    Eigen::VectorXd s = At_ * r;
     Eigen::VectorXd p = s;
     double gamma = s.squaredNorm();
     Outcome out;
@@ -51,7 +60,7 @@ class Cgnr final : public Solver {
       const double alpha = gamma / tt;
       q += alpha * p;
       r -= alpha * t;
-      s = A.transpose() * r;
+      s = At_ * r;
       const double gamma_new = s.squaredNorm();
       out.iterations = k + 1;
       // Recurrence residuals (equal to the true ones in exact arithmetic; the
@@ -64,7 +73,7 @@ class Cgnr final : public Solver {
         // r = b - A q; if it misses, restart from the true residual
         // (residual replacement) and go on.
         r = b - A * q;
-        s = A.transpose() * r;
+        s = At_ * r;
         if (measure_of(q) <= tol) return out;
         ++out.restarts;
         p = s;
@@ -85,6 +94,8 @@ class Cgnr final : public Solver {
                   std::to_string(out.restarts) + " residual replacements)";
     return out;
   }
+
+  SparseMatrixR At_;  ///< A^T, row-major (see the top of this file)
 };
 
 }  // namespace
