@@ -5,6 +5,7 @@
 
 #include "bench_main.hpp"
 #include "sphv_git_commit.hpp"
+#include "sphv/blas.hpp"
 #include "sphv/parallel.hpp"
 
 namespace sphv::bench {
@@ -69,6 +70,7 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("sphv_cxx_flags", SPHV_BENCH_CXX_FLAGS);
   benchmark::AddCustomContext("sphv_build_type", SPHV_BENCH_BUILD_TYPE);
   benchmark::AddCustomContext("omp_max_threads", std::to_string(omp_get_max_threads()));
+  benchmark::AddCustomContext("sphv_blas", sphv::blas_library());
   benchmark::AddCustomContext("sphv_mode", cfg.smoke ? "smoke" : cfg.complexity ? "complexity" : "full");
   benchmark::AddCustomContext("mpi_ranks", std::to_string(sphv::parallel_size()));
   sphv::bench::register_benchmarks(cfg);

@@ -9,10 +9,12 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "solver_impl.hpp"
+#include "sphv/blas.hpp"
 #include "sphv/parallel.hpp"
 
 namespace sphv {
@@ -233,6 +235,8 @@ void Solver::compute_rows(const SparseMatrixR& A, Eigen::Index first_row) {
   A_norm_ = norm_bound_of_rows(A, !whole);
   report_.matrix_norm = A_norm_;
   left_null_.resize(0);
+  std::optional<SerialBlasScope> serial_blas;  // sphv/blas.hpp
+  if (calls_blas()) serial_blas.emplace();
   try {
     if (!whole && !accepts_row_blocks()) {
       report_.status = SolverStatus::InvalidInput;
@@ -250,6 +254,7 @@ void Solver::compute_rows(const SparseMatrixR& A, Eigen::Index first_row) {
     report_.status = SolverStatus::NumericalIssue;
     report_.message = e.what();
   }
+  serial_blas.reset();
   report_.measure = measure();  // auto's measure is its delegate's, known only now
   report_.setup_seconds = seconds_since(t0);
   setup_ok_ = report_.status == SolverStatus::Success;
@@ -351,6 +356,8 @@ Eigen::VectorXd Solver::run(const Eigen::VectorXd& b, Eigen::VectorXd q) {
     q.setZero();  // q = 0 is a least-squares solution: A^T b = 0 (or b' = 0)
   } else {
     try {
+      std::optional<SerialBlasScope> serial_blas;  // sphv/blas.hpp
+      if (calls_blas()) serial_blas.emplace();
       out = do_solve(b_work_, q, report_);
     } catch (const std::exception& e) {
       out.status = SolverStatus::NumericalIssue;

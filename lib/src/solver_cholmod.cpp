@@ -34,6 +34,7 @@ class Factor : public Eigen::CholmodSupernodalLLT<ColMatrix, Eigen::Lower> {
 class Cholmod final : public Solver {
  public:
   std::string_view name() const override { return "cholmod"; }
+  bool calls_blas() const override { return true; }  // SuiteSparse's supernodal kernels
   ConvergenceMeasure measure() const override { return ConvergenceMeasure::NormalEquations; }
 
  protected:

@@ -20,6 +20,7 @@ using SpqrMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long
 class Spqr final : public Solver {
  public:
   std::string_view name() const override { return "spqr"; }
+  bool calls_blas() const override { return true; }  // SuiteSparse's supernodal kernels
   ConvergenceMeasure measure() const override { return ConvergenceMeasure::NormalEquations; }
 
  protected:

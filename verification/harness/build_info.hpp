@@ -1,6 +1,6 @@
 #pragma once
 // What produced a result file: version, commit, build type, compiler,
-// threads, time. Every output of the harness records it (style.md, MFEM).
+// threads, the BLAS, time. Every output of the harness records it (style.md, MFEM).
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -8,6 +8,7 @@ namespace sphv::harness {
 
 struct BuildInfo {
   std::string version, commit, build_type, compiler;
+  std::string blas;  ///< sphv::blas_library(): results differ by round-off between BLAS libraries
   int threads = 1;
 };
 

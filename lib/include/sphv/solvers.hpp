@@ -191,6 +191,10 @@ class Solver {
   /// or the caller's q0) on entry and the solution on return. Iterative
   /// solvers append to the histories with record().
   virtual Outcome do_solve(const Eigen::VectorXd& b, Eigen::VectorXd& q, SolverReport& r) = 0;
+  /// True for a solver whose library calls the BLAS (SuiteSparse, PETSc):
+  /// its do_compute and do_solve then run in a SerialBlasScope (sphv/blas.hpp),
+  /// so that its q does not depend on the thread count.
+  virtual bool calls_blas() const { return false; }
   /// False for a solver whose q must be judged as it is even when b = 0
   /// (make_given_solution); the others return q = 0 for b = 0 unsolved.
   virtual bool returns_zero_for_zero_rhs() const { return true; }

@@ -42,6 +42,7 @@ PetscErrorCode aux_backward_error_test(KSP ksp, PetscInt it, PetscReal rnorm, KS
 class PetscSolver : public Solver {
  public:
   bool accepts_row_blocks() const override { return true; }
+  bool calls_blas() const override { return true; }  // MUMPS, hypre and PETSc's dense kernels
 
  protected:
   /// PETSc up, the options string parsed; false (and r set to InvalidInput)
