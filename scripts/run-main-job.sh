@@ -11,15 +11,18 @@
 set -euo pipefail
 build=${1:-build/release}
 results=results
-# The study alternates parallel operator loops with serial bookkeeping;
-# passive waiting keeps idle OpenMP workers from spinning on shared cores.
-export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+# No OMP_WAIT_POLICY of its own (ctest's presets set passive, for tests that
+# share the cores): in one process, passive waiting made the default study
+# take 81 s instead of 56-62 s on 2 cores, since cgnr's products on small
+# matrices are parallel regions in quick succession, each then waking a
+# sleeping thread. The ranks run one thread each, which never waits.
 # The study's cases run on one MPI rank per core when the build has MPI (the
 # PETSc build) and mpirun works: the groups of cases are dealt out as ranks
 # ask for them, and rank 0 writes results byte-identical (cmp) to one process's
-# (README, "Two commands"). One process of two threads keeps about 1.4 cores
-# busy (most of the study is its projection cases: SPQR, CGNR), so two ranks
-# of one thread each finish it sooner: 56 s against 97 s on 2 cores.
+# (README, "Two commands"). One process of two threads keeps about 1.6 cores
+# busy (user over real time; most of the study is its projection cases: SPQR
+# on one BLAS thread, cgnr's small products), so two ranks of one thread each
+# finish it sooner: the slowest rank 37 s against 56-62 s on 2 cores.
 # SPHV_MAIN_RANKS=1 runs one process; SPHV_MAIN_RANKS=N asks for N ranks.
 ranks=${SPHV_MAIN_RANKS:-$(nproc)}
 if ! [[ "$ranks" =~ ^[1-9][0-9]*$ ]]; then
