@@ -5,8 +5,9 @@
 //    non-zeros (solver_cgnr.cpp: A^T is stored for that);
 //  - SPQR and CHOLMOD call the system's BLAS, and OpenBLAS's threaded
 //    level-3 routines round differently at different thread counts
-//    (sphv/blas.hpp: sphv pins the BLAS to one thread). Without the pin, with
-//    OpenBLAS installed, spqr's q differed between 1 and 2 threads.
+//    (sphv/blas.hpp: the solvers run it on one thread, SerialBlasScope).
+//    Without that, with OpenBLAS installed, spqr's and cholmod's q differed
+//    between 1 and 2 threads.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -22,8 +23,10 @@
 namespace sphv {
 namespace {
 
-/// A 3D jittered set with its band, 10 x 10 x 10 cells: fronts of a few
-/// hundred columns in SPQR, ~4 * 10^5 non-zeros for cgnr's products.
+/// A 3D jittered set with its band, 10 x 10 x 10 cells: large enough for
+/// Eigen's parallel sparse products (TheSystemReachesTheParallelPaths) and
+/// for OpenBLAS's threads (without SerialBlasScope its spqr and cholmod q
+/// differed between 1 and 2 threads).
 const SparseMatrixR& large_3d_system(Eigen::VectorXd& b) {
   static Eigen::VectorXd rhs;
   static const SparseMatrixR A = [] {
