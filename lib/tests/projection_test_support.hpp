@@ -48,11 +48,12 @@ Vec<D> smooth_velocity(const Vec<D>& x) {
   return v;
 }
 
-/// Jittered lattice with band (2D: 12 x 12, 3D: 5 x 5 x 5), a smooth w.
+/// Jittered lattice with band, `cells` a side (by default 2D: 12 x 12,
+/// 3D: 5 x 5 x 5), a smooth w.
 template <int D>
-Setup<D> jittered_case(KernelType k = KernelType::WendlandC2) {
+Setup<D> jittered_case(KernelType k = KernelType::WendlandC2, int cells = D == 2 ? 12 : 5) {
   LayoutOptions opt;
-  opt.dx = D == 2 ? 1.0 / 12.0 : 1.0 / 5.0;
+  opt.dx = 1.0 / cells;
   opt.jitter = 0.2;
   opt.seed = 7;
   const double h = (D == 2 ? 3.0 : 2.6) * opt.dx;

@@ -30,16 +30,7 @@ namespace {
 const SparseMatrixR& large_3d_system(Eigen::VectorXd& b) {
   static Eigen::VectorXd rhs;
   static const SparseMatrixR A = [] {
-    LayoutOptions opt;
-    opt.dx = 0.1;
-    opt.jitter = 0.2;
-    opt.seed = 3;
-    const double h = 2.6 * opt.dx;
-    opt.band_width = h;
-    const Kernel<3> W(KernelType::WendlandC2, h);
-    test::Setup<3> s(make_layout<3>(Box<3>{}, opt, W), W.type(), h);
-    s.w.resize(s.ps.size());
-    for (std::size_t i = 0; i < s.ps.size(); ++i) s.w[i] = test::smooth_velocity<3>(s.ps.x[i]);
+    const auto s = test::jittered_case<3>(KernelType::WendlandC2, 10);
     auto sys = assemble_projection(LaplacianFormula::Difference, *s.d, std::span<const Vec<3>>(s.w));
     rhs = sys.b;
     return std::move(sys.A);
