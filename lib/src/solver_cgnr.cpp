@@ -33,9 +33,7 @@ class Cgnr final : public Solver {
  protected:
   void do_compute(const SparseMatrixR& A, SolverReport& r) override {
     At_ = A.transpose();
-    const auto nnz = static_cast<std::size_t>(At_.nonZeros());
-    r.memory_bytes = 4 * static_cast<std::size_t>(A.rows()) * sizeof(double) + nnz * (sizeof(double) + sizeof(int)) +
-                     static_cast<std::size_t>(At_.outerSize() + 1) * sizeof(int);
+    r.memory_bytes = 4 * static_cast<std::size_t>(A.rows()) * sizeof(double) + detail::sparse_copy_bytes(At_);
     r.memory_method = "estimate: 4 work vectors of N doubles and the stored A^T (A^T A is not formed)";
   }
 

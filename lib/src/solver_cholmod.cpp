@@ -54,8 +54,7 @@ class Cholmod final : public Solver {
                   "rank below N-1?)";
       return;
     }
-    r.memory_bytes = factor_->factor_values() * sizeof(double) +
-                     static_cast<std::size_t>(M.nonZeros()) * (sizeof(double) + sizeof(int));
+    r.memory_bytes = factor_->factor_values() * sizeof(double) + detail::sparse_copy_bytes(M);
     r.memory_method = "factor values (CHOLMOD xsize) + the pinned A^T A; CHOLMOD's own peak "
                       "counter (memory_usage) is " +
                       std::to_string(factor_->cholmod().memory_usage) + " bytes";

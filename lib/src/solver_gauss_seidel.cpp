@@ -87,8 +87,7 @@ class GaussSeidelNormal final : public Solver {
     Ac_.makeCompressed();
     col_norm2_.resize(A.cols());
     for (Eigen::Index j = 0; j < A.cols(); ++j) col_norm2_[j] = Ac_.col(j).squaredNorm();
-    r.memory_bytes = static_cast<std::size_t>(Ac_.nonZeros()) * (sizeof(double) + sizeof(int)) +
-                     3 * static_cast<std::size_t>(A.rows()) * sizeof(double);
+    r.memory_bytes = detail::sparse_copy_bytes(Ac_) + 3 * static_cast<std::size_t>(A.rows()) * sizeof(double);
     r.memory_method = "estimate: a column-major copy of A and 3 vectors of N doubles";
   }
 

@@ -60,6 +60,13 @@ inline std::string sci(double x) {
 
 int default_iterations(const Solver& s, Eigen::Index n, int per_unknown = kKrylovIterationsPerUnknown);
 
+/// The bytes of a compressed sparse matrix's values and inner indices, the
+/// memory estimate of a solver's copy of A (or of A^T A).
+template <typename SparseMatrix>
+std::size_t sparse_copy_bytes(const SparseMatrix& M) {
+  return static_cast<std::size_t>(M.nonZeros()) * (sizeof(double) + sizeof(typename SparseMatrix::StorageIndex));
+}
+
 /// |q - mean(q) 1|: the norm of q's component orthogonal to the null space.
 double norm_without_mean(const Eigen::VectorXd& q);
 
