@@ -6,7 +6,7 @@
 # libopenblas0-openmp becomes the system's libblas.so.3 and liblapack.so.3
 # (update-alternatives): with the reference BLAS that libsuitesparse-dev
 # brings, SPQR spent 55 % of a 3D projection case in its dgemm, and the
-# default study took 95 s instead of 63 s (README, "Performance"). The OpenMP
+# default study took 92-97 s instead of 56-61 s (README, "Performance"). The OpenMP
 # build, not the pthreads one, so that it shares sphv's OpenMP runtime;
 # sphv runs it on one thread (lib/include/sphv/blas.hpp says why).
 set -euo pipefail
