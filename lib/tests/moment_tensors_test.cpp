@@ -5,9 +5,11 @@
 // gradW, e_ij and y = r_j - r_i (an independent computation of the same
 // numbers, in the form the formula is stated in). The corrected gradient's
 // moment matrix, summed on and above its diagonal only (gradients.hpp),
-// against the same full sum.
+// against the same full sum. B_i and u_i from setup_finish's square system
+// against the minimum-norm solution of the full system by Eigen's SVD.
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
 #include <cmath>
 
 #include "sphv/formulas/consistent_laplacians.hpp"
@@ -113,6 +115,7 @@ void unfolded_sums_are_the_matrices(KernelType type) {
   const Discretization<D> disc(ps, nl, W);
   const View<D> view = view_of(disc);
   using F = FatehiManzariFamily<D, true>;
+  int compared = 0;
   visit_kernel(W, [&](const auto& kernel) {
     using KK = std::decay_t<decltype(kernel)>;
     for (std::size_t i = 0; i < ps.size(); i += 7) {
@@ -140,8 +143,35 @@ void unfolded_sums_are_the_matrices(KernelType type) {
       ASSERT_LE((u.P - ref.P).norm(), 1e-13 * ref.M_terms) << "i = " << i;  // |P's terms| = V |gradW| r
       ASSERT_LE((u.s - ref.s).norm(), 1e-13 * ref.s_terms) << "i = " << i;
       ASSERT_NEAR(st.M_terms, ref.M_terms, 1e-13 * ref.M_terms) << "i = " << i;
+      // B_i from the square system of setup_finish against the minimum-norm
+      // solution of the D^2 x K system as method.md §7 writes it, by Eigen's
+      // JacobiSVD: a wrong row scaling or a lost symmetry is off by O(1).
+      F::setup_finish(st, row);
+      const Mat<D> L = ref.M.inverse();
+      const Eigen::Matrix<double, D * D, AsWritten<D>::K> A = 2.0 * ref.P - 2.0 * ref.Q * (L * ref.s);
+      Eigen::Matrix<double, AsWritten<D>::K, 1> target;
+      for (int k = 0; k < AsWritten<D>::K; ++k) {
+        const auto [c, d] = Monomials<D, 2>::tuples[static_cast<std::size_t>(k)];
+        target[k] = c == d ? 2.0 : 0.0;
+      }
+      const Eigen::JacobiSVD<Eigen::Matrix<double, AsWritten<D>::K, D * D>> svd(
+          A.transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+      const double kappa = svd.singularValues()(0) / svd.singularValues()(AsWritten<D>::K - 1);
+      if (!st.defined) {
+        ASSERT_GT(kappa, 1e7) << "i = " << i;  // undefined only near or beyond the limit
+        continue;
+      }
+      const Eigen::Matrix<double, D * D, 1> b_ref = svd.solve(target);
+      const Eigen::Map<const Eigen::Matrix<double, D * D, 1>> b(st.B.data());
+      // Both backward stable: they differ by a small multiple of kappa eps.
+      ASSERT_LE((b - b_ref).norm(), 1e-13 * kappa * b_ref.norm()) << "i = " << i << ", kappa " << kappa;
+      const Vec<D> u_ref = L.transpose() * (2.0 * ref.Q.transpose() * b_ref);
+      ASSERT_LE((st.u - u_ref).norm(), 1e-13 * kappa * (L.norm() * 2.0 * ref.Q.norm() * b_ref.norm()))
+          << "i = " << i;
+      ++compared;
     }
   });
+  EXPECT_GT(compared, 0);
 }
 
 TEST(MomentTensors, UnfoldedSumsAreTheMatricesOfMethodMd) {
