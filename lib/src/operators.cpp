@@ -3,6 +3,7 @@
 #include "sphv/operators.hpp"
 
 #include <any>
+#include <optional>
 #include <typeindex>
 #include <typeinfo>
 
@@ -85,11 +86,26 @@ template <int D>
 std::vector<Vec<D>> vector_laplacian(LaplacianFormula formula, const Discretization<D>& d,
                                      std::span<const Vec<D>> w) {
   formula::detail::check_field_size(w.size(), d.ps.size());
+  // A formula whose coefficients need a finished per-particle set-up (the
+  // consistent Laplacians' L_i and B_i, docs/method.md §7) makes a pass for
+  // it on every call; from a SetupCache it makes it once for the D
+  // components, with the same bits as D separate calls (operators.hpp). The
+  // others sum their set-up, if any, in the pass itself (formulas/evaluate.hpp)
+  // and run directly: storing their coefficients costs more than it saves
+  // (the difference Laplacian's 1 + D values a pair: 69 -> 106 ms, 2D 10^6,
+  // 1 thread, README "Performance", seventh pass).
+  const bool setup_pass = LaplacianFormulas::visit<D>(formula, []<class F>() {
+    using P = formula::Pair<D, KernelOf<D, kernel_shape::Poly6>, true>;
+    return formula::detail::kHasSetup<F> &&
+           (formula::detail::setup_passes<F>() > 1 || formula::detail::kCoefficientReadsSetup<F, P>);
+  });
+  std::optional<SetupCache<D>> cache;
+  if (setup_pass) cache.emplace(d);
   std::vector<Vec<D>> out(w.size());
   std::vector<double> comp(w.size());
   for (int k = 0; k < D; ++k) {
     for (std::size_t i = 0; i < w.size(); ++i) comp[i] = w[i][k];
-    const auto lap = laplacian(formula, d, comp);
+    const auto lap = cache ? laplacian(formula, *cache, std::span<const double>(comp)) : laplacian(formula, d, comp);
     for (std::size_t i = 0; i < w.size(); ++i) out[i][k] = lap[i];
   }
   return out;

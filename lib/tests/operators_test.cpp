@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <random>
 
@@ -182,18 +184,27 @@ TEST(Operators, BasicLaplacianWithSpikyIsNaN) {
   for (double v : laplacian(LaplacianFormula::Difference, s.d(), f)) EXPECT_TRUE(std::isfinite(v));
 }
 
+// Every formula, those whose set-up vector_laplacian keeps for the D
+// components included: each component bit for bit the scalar Laplacian's.
 TEST(Operators, VectorLaplacianIsComponentwise) {
   const auto s = lattice<3>(KernelType::WendlandC4, 0.125, 2.1, 0.2, true);
   std::vector<Vec<3>> w(s.ps.size());
-  std::vector<double> c1(s.ps.size());
+  std::array<std::vector<double>, 3> c;
+  for (auto& ck : c) ck.resize(s.ps.size());
   for (std::size_t i = 0; i < s.ps.size(); ++i) {
     const auto& x = s.ps.x[i];
     w[i] = Vec<3>(x[0] * x[1], std::sin(x[2]), x.squaredNorm());
-    c1[i] = w[i][1];
+    for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(k)][i] = w[i][k];
   }
-  const auto vl = vector_laplacian(LaplacianFormula::Difference, s.d(), std::span<const Vec<3>>(w));
-  const auto l1 = laplacian(LaplacianFormula::Difference, s.d(), c1);
-  for (std::size_t i = 0; i < s.ps.size(); ++i) EXPECT_EQ(vl[i][1], l1[i]);
+  for (auto formula : kAllLaplacians) {
+    SCOPED_TRACE(std::string(formula_name(formula)));
+    const auto vl = vector_laplacian(formula, s.d(), std::span<const Vec<3>>(w));
+    for (int k = 0; k < 3; ++k) {
+      const auto lk = laplacian(formula, s.d(), c[static_cast<std::size_t>(k)]);
+      for (std::size_t i = 0; i < s.ps.size(); ++i)
+        ASSERT_EQ(std::memcmp(&vl[i][k], &lk[i], sizeof(double)), 0) << "component " << k << ", i = " << i;
+    }
+  }
 }
 
 TEST(Operators, BasicFormulasAgreeWithHandSumsOnTwoParticles) {
