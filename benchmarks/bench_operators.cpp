@@ -7,13 +7,18 @@
 //   Gradient2D/<formula>/N         every gradient formula of the registry
 //   Laplacian2D/<formula>/N        every Laplacian formula   (formulas.hpp),
 //   Divergence2D/<formula>/N       every divergence formula  by its name
+//   GradientKept2D/<formula>/N     a linear formula on a SetupCache kept from
+//   LaplacianKept2D/<formula>/N    an earlier call (operators.hpp): a further
+//   DivergenceKept2D/<formula>/N   field on the same particles, a sparse product
+//   VectorLaplacian2D/<formula>/N  vector_laplacian, D components, one set-up
 //   ...3D/...                      the same in 3D
 //   Stream/triad/<elements>        a[i] = b[i] + s c[i], OpenMP (McCalpin's STREAM)
 //
 // Bytes moved (counter "bytes/s", and "bytes_per_call"): the compulsory
 // traffic of one call, each array streamed once per pass over the particles:
 //   per particle and pass:  CSR offset (8 B)
-//   per pair and pass:      neighbour index (4 B)
+//   per pair and pass:      neighbour index (4 B), and for a kept set-up
+//                           its stored coefficient (8 B per value)
 //   per particle:           every per-particle array the formula reads
 //                           (position 8D, mass 8, density 8, field 8 or 8D)
 //                           and the result it writes (8 or 8D), each once.
@@ -26,6 +31,8 @@
 // "pair_model_bytes/s" and exceeds the real traffic ~10x, since neighbouring
 // rows share almost all their neighbours.
 //
+// A kept variant's peak_heap_bytes is its first call's, which fills the cache.
+//
 // Run: build/<dir>/benchmarks/bench_operators --benchmark_filter='Gradient2D/'
 #include <omp.h>
 
@@ -35,6 +42,7 @@
 #include <string>
 #include <vector>
 
+#include "sphv/formulas/evaluate.hpp"
 #include "support/bench_main.hpp"
 #include "support/heap_meter.hpp"
 #include "support/problems.hpp"
@@ -47,6 +55,7 @@ struct Traffic {
   double doubles_per_particle;  ///< per-particle arrays read and written, all passes
   int passes;                   ///< loops over the CSR
   double pair_model_doubles;    ///< per-pair gathered values of the brief's model, all passes
+  double coefficient_doubles = 0;  ///< per pair and pass: a kept coefficient's values
 };
 
 constexpr double kOffsetBytes = sizeof(std::uint64_t);
@@ -55,10 +64,11 @@ constexpr double kValueBytes = sizeof(double);
 
 double compulsory_bytes(const Traffic& t, double n, double pairs) {
   return n * (t.passes * kOffsetBytes + t.doubles_per_particle * kValueBytes) +
-         pairs * t.passes * kIndexBytes;
+         pairs * t.passes * (kIndexBytes + t.coefficient_doubles * kValueBytes);
 }
 double pair_model_bytes(const Traffic& t, double pairs) {
-  return pairs * (t.passes * kIndexBytes + t.pair_model_doubles * kValueBytes);
+  return pairs * (t.passes * (kIndexBytes + t.coefficient_doubles * kValueBytes) +
+                  t.pair_model_doubles * kValueBytes);
 }
 
 /// The smooth fields the operators act on (their values do not change the
@@ -87,15 +97,19 @@ const Fields<D>& fields(std::int64_t n) {
   return *p;
 }
 
+/// Op is called as op(d, fields, cache): `cache` is a SetupCache of d that
+/// lives as long as the benchmark, so a kept variant's first call (the
+/// warm-up, not timed) fills it and the timed calls reuse it.
 template <int D, class Op>
 void run_operator(benchmark::State& state, const Traffic& traffic, Op&& op) {
   const auto n = state.range(0);
   const Problem<D>& p = problem<D>(n);
   const Discretization<D> d(p.ps, p.nl, p.W);
+  SetupCache<D> cache(d);
   const Fields<D>& fl = fields<D>(n);
-  const double peak = peak_extra_heap_bytes([&] { benchmark::DoNotOptimize(op(d, fl)); });
+  const double peak = peak_extra_heap_bytes([&] { benchmark::DoNotOptimize(op(d, fl, cache)); });
   for (auto _ : state) {
-    auto out = op(d, fl);
+    auto out = op(d, fl, cache);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
@@ -165,22 +179,64 @@ void register_dimension(const Config& cfg, const std::vector<std::int64_t>& size
   const Traffic div{D + 1 + 1 + D + 1, 1, D + 1 + 1 + D};
   using Disc = Discretization<D>;
   using F = Fields<D>;
+  using Cache = SetupCache<D>;
 
   add<D>(cfg, "Density", "summation", density, sizes, smoke,
-         [](const Disc& d, const F&) { return summed_density(d.ps, d.nl, d.W); });
+         [](const Disc& d, const F&, Cache&) { return summed_density(d.ps, d.nl, d.W); });
   add<D>(cfg, "DensityGradient", "summation", density_grad, sizes, smoke,
-         [](const Disc& d, const F&) { return density_gradient(d); });
+         [](const Disc& d, const F&, Cache&) { return density_gradient(d); });
   for (auto f : kAllGradients)
     add<D>(cfg, "Gradient", std::string(formula_name(f)), grad, sizes, smoke,
-           [f](const Disc& d, const F& fl) { return gradient(f, d, fl.f); });
+           [f](const Disc& d, const F& fl, Cache&) { return gradient(f, d, fl.f); });
   for (auto f : kAllLaplacians)
     add<D>(cfg, "Laplacian", std::string(formula_name(f)), lap, sizes, smoke,
-           [f](const Disc& d, const F& fl) { return laplacian(f, d, fl.f); });
+           [f](const Disc& d, const F& fl, Cache&) { return laplacian(f, d, fl.f); });
   for (auto f : kAllDivergences)
     add<D>(cfg, "Divergence", std::string(formula_name(f)), div, sizes, smoke,
-           [f](const Disc& d, const F& fl) {
+           [f](const Disc& d, const F& fl, Cache&) {
              return divergence(f, d, std::span<const Vec<D>>(fl.w));
            });
+
+  // The least traffic of a vector Laplacian: one pass reading positions,
+  // masses, densities and the D components, writing D results (sphv makes D
+  // passes, the bound does not).
+  const Traffic vector_lap{D + 1 + 1 + D + D, 1, D + 1 + 1 + D};
+  for (auto f : kAllLaplacians)
+    add<D>(cfg, "VectorLaplacian", std::string(formula_name(f)), vector_lap, sizes, smoke,
+           [f](const Disc& d, const F& fl, Cache&) {
+             return vector_laplacian(f, d, std::span<const Vec<D>>(fl.w));
+           });
+
+  // A linear formula on a kept set-up reads its stored coefficient per pair
+  // and neither positions, masses nor densities: offset, index and
+  // coefficient, the field and the result. A coefficient is what the formula
+  // stores per pair (formulas/evaluate.hpp: LinearRows), e.g. 1 + D values
+  // for the difference Laplacian's two sums. The set-up's one value per
+  // particle that the finish reads (whether B_i or L_i is defined) is left
+  // out, as the bound's least traffic.
+  const auto kept = [](auto f, double field, double result) {
+    const double coefficient = RegistryOf<decltype(f)>::type::template visit<D>(f, []<class Fm>() {
+      if constexpr (formula::kLinear<Fm, formula::Pair<D, KernelOf<D, kernel_shape::Poly6>, true>>)
+        return static_cast<double>(sizeof(typename formula::LinearRows<Fm, D>::Coefficient)) / kValueBytes;
+      else
+        return 0.0;
+    });
+    return Traffic{field + result, 1, field + coefficient, coefficient};
+  };
+  for (auto f : kAllGradients)
+    if (has_pair_weights(f))
+      add<D>(cfg, "GradientKept", std::string(formula_name(f)), kept(f, 1, D), sizes, smoke,
+             [f](const Disc&, const F& fl, Cache& c) { return gradient(f, c, fl.f); });
+  for (auto f : kAllLaplacians)
+    if (has_pair_weights(f))
+      add<D>(cfg, "LaplacianKept", std::string(formula_name(f)), kept(f, 1, 1), sizes, smoke,
+             [f](const Disc&, const F& fl, Cache& c) { return laplacian(f, c, fl.f); });
+  for (auto f : kAllDivergences)
+    if (has_pair_weights(f))
+      add<D>(cfg, "DivergenceKept", std::string(formula_name(f)), kept(f, D, 1), sizes, smoke,
+             [f](const Disc&, const F& fl, Cache& c) {
+               return divergence(f, c, std::span<const Vec<D>>(fl.w));
+             });
 }
 
 }  // namespace

@@ -106,7 +106,10 @@ def neighbor_rows(runs, clock):
 
 def operator_rows(runs, clock, dram_bw):
     op_stages = tuple(f"{op}{dim}" for op in ("Density", "DensityGradient", "Gradient",
-                                             "Laplacian", "Divergence") for dim in ("2D", "3D"))
+                                             "Laplacian", "Divergence", "GradientKept",
+                                             "LaplacianKept", "DivergenceKept",
+                                             "VectorLaplacian")
+                      for dim in ("2D", "3D"))
     rows = []
     for (stage, variant, n), b in sorted(runs.items()):
         if stage not in op_stages or n != max(k[2] for k in runs if k[0] == stage):

@@ -51,5 +51,6 @@ std::optional<std::string_view> formula_undefined(DivergenceFormula f, KernelTyp
 
 bool has_pair_weights(GradientFormula f) { return linear(f); }
 bool has_pair_weights(LaplacianFormula f) { return linear(f); }
+bool has_pair_weights(DivergenceFormula f) { return linear(f); }
 
 }  // namespace sphv

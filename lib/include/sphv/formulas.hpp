@@ -168,5 +168,6 @@ std::optional<std::string_view> formula_undefined(DivergenceFormula f, KernelTyp
 /// weights (what a row of the projection matrix needs, projection.hpp).
 bool has_pair_weights(GradientFormula f);
 bool has_pair_weights(LaplacianFormula f);
+bool has_pair_weights(DivergenceFormula f);
 
 }  // namespace sphv
