@@ -216,7 +216,7 @@ void register_dimension(const Config& cfg, const std::vector<std::int64_t>& size
   // out, as the bound's least traffic.
   const auto kept = [](auto f, double field, double result) {
     const double coefficient = RegistryOf<decltype(f)>::type::template visit<D>(f, []<class Fm>() {
-      if constexpr (formula::kLinear<Fm, formula::Pair<D, KernelOf<D, kernel_shape::Poly6>, true>>)
+      if constexpr (formula::kLinear<Fm, formula::ProbePair<D>>)
         return static_cast<double>(sizeof(typename formula::LinearRows<Fm, D>::Coefficient)) / kValueBytes;
       else
         return 0.0;

@@ -36,7 +36,7 @@ struct SetupCacheAccess {
   template <class F, int D, class Value>
   static auto evaluate(SetupCache<D>& cache, std::span<const Value> field, const RowSelection& rows) {
     const Discretization<D>& d = *cache.d_;
-    if constexpr (formula::kLinear<F, formula::Pair<D, KernelOf<D, kernel_shape::Poly6>, true>>) {
+    if constexpr (formula::kLinear<F, formula::ProbePair<D>>) {
       // A linear formula keeps its whole rows: later fields are a sparse product.
       if constexpr (requires { F::undefined_for(KernelType{}); })
         if (F::undefined_for(d.W.type())) return formula::evaluate<F>(d, field, rows);  // NaN
@@ -94,11 +94,8 @@ std::vector<Vec<D>> vector_laplacian(LaplacianFormula formula, const Discretizat
   // and run directly: storing their coefficients costs more than it saves
   // (the difference Laplacian's 1 + D values a pair: 69 -> 106 ms, 2D 10^6,
   // 1 thread, README "Performance", seventh pass).
-  const bool setup_pass = LaplacianFormulas::visit<D>(formula, []<class F>() {
-    using P = formula::Pair<D, KernelOf<D, kernel_shape::Poly6>, true>;
-    return formula::detail::kHasSetup<F> &&
-           (formula::detail::setup_passes<F>() > 1 || formula::detail::kCoefficientReadsSetup<F, P>);
-  });
+  const bool setup_pass = LaplacianFormulas::visit<D>(
+      formula, []<class F>() { return formula::kSetupHasOwnPass<F, formula::ProbePair<D>>; });
   std::optional<SetupCache<D>> cache;
   if (setup_pass) cache.emplace(d);
   std::vector<Vec<D>> out(w.size());

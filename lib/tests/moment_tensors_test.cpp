@@ -5,8 +5,8 @@
 // gradW, e_ij and y = r_j - r_i (an independent computation of the same
 // numbers, in the form the formula is stated in). The corrected gradient's
 // moment matrix, summed on and above its diagonal only (gradients.hpp),
-// against the same full sum. B_i and u_i from setup_finish's square system
-// against the minimum-norm solution of the full system by Eigen's SVD.
+// against the same full sum. B_i and u_i from setup_finish (the QR of the
+// D^2 x K system) against its minimum-norm solution by Eigen's SVD.
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
@@ -143,9 +143,9 @@ void unfolded_sums_are_the_matrices(KernelType type) {
       ASSERT_LE((u.P - ref.P).norm(), 1e-13 * ref.M_terms) << "i = " << i;  // |P's terms| = V |gradW| r
       ASSERT_LE((u.s - ref.s).norm(), 1e-13 * ref.s_terms) << "i = " << i;
       ASSERT_NEAR(st.M_terms, ref.M_terms, 1e-13 * ref.M_terms) << "i = " << i;
-      // B_i from the square system of setup_finish against the minimum-norm
-      // solution of the D^2 x K system as method.md §7 writes it, by Eigen's
-      // JacobiSVD: a wrong row scaling or a lost symmetry is off by O(1).
+      // B_i from setup_finish against the minimum-norm solution of the
+      // D^2 x K system as method.md §7 writes it, by Eigen's JacobiSVD: a
+      // wrong row scaling or a lost symmetry is off by O(1).
       F::setup_finish(st, row);
       const Mat<D> L = ref.M.inverse();
       const Eigen::Matrix<double, D * D, AsWritten<D>::K> A = 2.0 * ref.P - 2.0 * ref.Q * (L * ref.s);

@@ -154,6 +154,16 @@ template <class F, class P = ProbePair<2>>
 inline constexpr bool kLinear = detail::kCoefficientReadsSetup<F, P> ||
                                 requires(const P& p) { F::coefficient(p); };
 
+/// Whether F's set-up takes passes over the row of its own, before the
+/// terms: it has several passes, or the terms (a linear formula's
+/// coefficients) read the finished set-up. Otherwise it is summed in the
+/// terms' pass (evaluate_row), and keeping it (SetupCache) saves no pass.
+template <class F, class P = ProbePair<2>, class Value = double>
+inline constexpr bool kSetupHasOwnPass =
+    detail::kHasSetup<F> &&
+    (detail::setup_passes<F>() > 1 ||
+     (kLinear<F, P> ? detail::kCoefficientReadsSetup<F, P> : detail::kTermReadsSetup<F, P, Value>));
+
 /// Formula F at particle i: finish(sum over the neighbour row). K is a
 /// KernelOf; Wrap = false if the set has no periodic direction.
 template <class F, bool Wrap = true, class K, int D, class Value>
@@ -162,14 +172,13 @@ auto evaluate_row(const View<D>& v, const K& kernel, std::span<const Value> fiel
   using P = Pair<D, K, Wrap>;
   using Setup = typename F::Setup;
   constexpr bool linear = kLinear<F, P>;
-  constexpr bool reads_setup = linear ? detail::kCoefficientReadsSetup<F, P>
-                                      : detail::kTermReadsSetup<F, P, Value>;
   // The setup is summed in the same pass as the terms unless they need it.
-  constexpr bool fused = detail::kHasSetup<F> && detail::setup_passes<F>() == 1 && !reads_setup;
+  constexpr bool own_pass = kSetupHasOwnPass<F, P, Value>;
+  constexpr bool fused = detail::kHasSetup<F> && !own_pass;
 
   const Row<D> row(v, i);
   Setup s{};
-  if constexpr (detail::kHasSetup<F> && !fused) detail::run_setup<F, Wrap>(s, W, row);
+  if constexpr (own_pass) detail::run_setup<F, Wrap>(s, W, row);
   const Value f_i = field[i];
   const Value* f = field.data();
   auto contribution = [&](const P& p) {
@@ -243,7 +252,7 @@ std::uint64_t for_each_weight(const View<D>& v, const K& W, std::size_t i, Visit
 template <class F, int D>
 struct LinearRows {
   using Setup = typename F::Setup;
-  using Probe = Pair<D, KernelOf<D, kernel_shape::Poly6>, true>;
+  using Probe = ProbePair<D>;
   using Coefficient = decltype(detail::coefficient_of<F>(std::declval<const Setup&>(), std::declval<const Probe&>()));
   std::vector<Setup> setups;
   std::vector<Coefficient> c;
