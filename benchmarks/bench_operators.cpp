@@ -11,6 +11,8 @@
 //   LaplacianKept2D/<formula>/N    an earlier call (operators.hpp): a further
 //   DivergenceKept2D/<formula>/N   field on the same particles, a sparse product
 //   VectorLaplacian2D/<formula>/N  vector_laplacian, D components, one set-up
+//   RowGather2D/gradient/N         a yardstick, not a formula: the basic
+//                                  gradient's loop with x_j in place of gradW_ij
 //   ...3D/...                      the same in 3D
 //   Stream/triad/<elements>        a[i] = b[i] + s c[i], OpenMP (McCalpin's STREAM)
 //
@@ -128,6 +130,31 @@ void run_operator(benchmark::State& state, const Traffic& traffic, Op&& op) {
   state.counters["peak_heap_bytes"] = peak;
 }
 
+// The basic gradient's loop with x_j in place of gradW_ij: per pair the same
+// gathers (index, x_j, V_j, f_j) and the same chain of D adds per row in
+// neighbour order (formulas/evaluate.hpp), and no kernel value, no r^2. What
+// the row-by-row loop costs before its arithmetic: the floor that any
+// formula evaluated that way sits on (README, Performance).
+template <int D>
+std::vector<Vec<D>> row_gather(const Discretization<D>& d, std::span<const double> f) {
+  const std::size_t n = d.ps.size();
+  std::vector<Vec<D>> out(n);
+  const Vec<D>* x = d.ps.x.data();
+  const double* V = d.volumes().data();
+  const std::uint64_t* offsets = d.nl.offsets.data();
+  const Index* indices = d.nl.indices.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec<D> sum = Vec<D>::Zero();
+    for (std::uint64_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+      const Index j = indices[k];
+      sum += (V[j] * f[j]) * x[j];
+    }
+    out[i] = sum;
+  }
+  return out;
+}
+
 // STREAM triad (McCalpin 1995): a = b + s c over arrays far larger than the
 // caches, first touched by the threads that use them. 24 bytes per element
 // per iteration, STREAM's own count.
@@ -206,6 +233,11 @@ void register_dimension(const Config& cfg, const std::vector<std::int64_t>& size
            [f](const Disc& d, const F& fl, Cache&) {
              return vector_laplacian(f, d, std::span<const Vec<D>>(fl.w));
            });
+
+  // The gradient's arrays and traffic: its bound, so that its ratio is the
+  // floor of the gradients' ratios.
+  add<D>(cfg, "RowGather", "gradient", grad, sizes, smoke,
+         [](const Disc& d, const F& fl, Cache&) { return row_gather(d, std::span<const double>(fl.f)); });
 
   // A linear formula on a kept set-up reads its stored coefficient per pair
   // and neither positions, masses nor densities: offset, index and

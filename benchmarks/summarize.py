@@ -108,7 +108,7 @@ def operator_rows(runs, clock, dram_bw):
     op_stages = tuple(f"{op}{dim}" for op in ("Density", "DensityGradient", "Gradient",
                                              "Laplacian", "Divergence", "GradientKept",
                                              "LaplacianKept", "DivergenceKept",
-                                             "VectorLaplacian")
+                                             "VectorLaplacian", "RowGather")
                       for dim in ("2D", "3D"))
     rows = []
     for (stage, variant, n), b in sorted(runs.items()):
@@ -185,7 +185,9 @@ def targets(summary):
             out.setdefault("neighbor_list_bytes_2d_1e6", {
                 "bytes": nb[0]["nl_bytes"], "target": TARGET_NL_BYTES,
                 "met": nb[0]["nl_bytes"] < TARGET_NL_BYTES})
-        ops = [r for r in s["operators"] if r["n"] == MILLION and "time_over_bandwidth_bound" in r]
+        # RowGather is a yardstick (bench_operators.cpp), not an operator of the target.
+        ops = [r for r in s["operators"] if r["n"] == MILLION and "time_over_bandwidth_bound" in r
+               and not r["operator"].startswith("RowGather")]
         if ops:
             out.setdefault("operators_within_3x_of_bandwidth_bound_1e6", {})[f"{t}t"] = {
                 r["operator"]: {"time_over_bound": r["time_over_bandwidth_bound"],
