@@ -38,6 +38,9 @@ TARGET_CELL_SPEEDUP = 1.7  # cell list from 1 to 2 threads
 TARGET_BW_FACTOR = 3.0   # each operator within 3x of the bandwidth bound
 TARGET_ASSEMBLY_S = 1.0  # assembly of the 10^6 system under 1 s
 TARGET_NL_BYTES = 200e6  # neighbour lists of 10^6 particles under 200 MB
+# Operator stages that are yardsticks, not operators (bench_operators.cpp: RowGather, the basic
+# gradient's loop without its arithmetic): listed with the operators, left out of their target.
+YARDSTICK_STAGES = ("RowGather",)
 TIME_UNIT_SECONDS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 
 
@@ -108,7 +111,7 @@ def operator_rows(runs, clock, dram_bw):
     op_stages = tuple(f"{op}{dim}" for op in ("Density", "DensityGradient", "Gradient",
                                              "Laplacian", "Divergence", "GradientKept",
                                              "LaplacianKept", "DivergenceKept",
-                                             "VectorLaplacian", "RowGather")
+                                             "VectorLaplacian") + YARDSTICK_STAGES
                       for dim in ("2D", "3D"))
     rows = []
     for (stage, variant, n), b in sorted(runs.items()):
@@ -185,9 +188,8 @@ def targets(summary):
             out.setdefault("neighbor_list_bytes_2d_1e6", {
                 "bytes": nb[0]["nl_bytes"], "target": TARGET_NL_BYTES,
                 "met": nb[0]["nl_bytes"] < TARGET_NL_BYTES})
-        # RowGather is a yardstick (bench_operators.cpp), not an operator of the target.
         ops = [r for r in s["operators"] if r["n"] == MILLION and "time_over_bandwidth_bound" in r
-               and not r["operator"].startswith("RowGather")]
+               and r["operator"].split("/")[0][:-2] not in YARDSTICK_STAGES]
         if ops:
             out.setdefault("operators_within_3x_of_bandwidth_bound_1e6", {})[f"{t}t"] = {
                 r["operator"]: {"time_over_bound": r["time_over_bandwidth_bound"],
