@@ -5,8 +5,9 @@
 // gradW, e_ij and y = r_j - r_i (an independent computation of the same
 // numbers, in the form the formula is stated in). The corrected gradient's
 // moment matrix, summed on and above its diagonal only (gradients.hpp),
-// against the same full sum. B_i and u_i from setup_finish (the QR of the
-// D^2 x K system) against its minimum-norm solution by Eigen's SVD.
+// against the same full sum. B_i and u_i from setup_finish (the square
+// system in the symmetric basis) against the minimum-norm solution of the
+// D^2 x K system by Eigen's SVD.
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
@@ -100,6 +101,20 @@ struct AsWritten {
   }
 };
 
+/// The orthonormal basis of D x D symmetric matrices as columns vec(U_k),
+/// numbered like the quadratics y_c y_d (c <= d): E_cc, (E_cd + E_dc)/sqrt 2.
+template <int D>
+Eigen::Matrix<double, D * D, D*(D + 1) / 2> symmetric_basis() {
+  Eigen::Matrix<double, D * D, D*(D + 1) / 2> U = Eigen::Matrix<double, D * D, D*(D + 1) / 2>::Zero();
+  for (int k = 0; k < D * (D + 1) / 2; ++k) {
+    const auto [c, d] = Monomials<D, 2>::tuples[static_cast<std::size_t>(k)];
+    const double w = c == d ? 1.0 : 1.0 / std::sqrt(2.0);
+    U(c + D * d, k) += w;
+    if (c != d) U(d + D * c, k) += w;
+  }
+  return U;
+}
+
 template <int D>
 void unfolded_sums_are_the_matrices(KernelType type) {
   LayoutOptions o;
@@ -139,8 +154,14 @@ void unfolded_sums_are_the_matrices(KernelType type) {
       // bounds it; a misplaced index is off by the terms themselves.
       ASSERT_GT(ref.M_terms, 0.0);
       ASSERT_LE((u.M - ref.M).norm(), 1e-13 * ref.M_terms) << "i = " << i;
-      ASSERT_LE((u.Q - ref.Q).norm(), 1e-13 * ref.Q_terms) << "i = " << i;
-      ASSERT_LE((u.P - ref.P).norm(), 1e-13 * ref.M_terms) << "i = " << i;  // |P's terms| = V |gradW| r
+      // Q and P in the orthonormal basis U of symmetric matrices, built here
+      // from its definition: every column of both lies in that space (the
+      // premise of the square system), so U^T keeps their norms.
+      const Eigen::Matrix<double, D * D, AsWritten<D>::K> U = symmetric_basis<D>();
+      ASSERT_LE((ref.Q - U * (U.transpose() * ref.Q)).norm(), 1e-13 * ref.Q_terms) << "i = " << i;
+      ASSERT_LE((ref.P - U * (U.transpose() * ref.P)).norm(), 1e-13 * ref.M_terms) << "i = " << i;
+      ASSERT_LE((u.Q - U.transpose() * ref.Q).norm(), 1e-13 * ref.Q_terms) << "i = " << i;
+      ASSERT_LE((u.P - U.transpose() * ref.P).norm(), 1e-13 * ref.M_terms) << "i = " << i;  // |P's terms| = V |gradW| r
       ASSERT_LE((u.s - ref.s).norm(), 1e-13 * ref.s_terms) << "i = " << i;
       ASSERT_NEAR(st.M_terms, ref.M_terms, 1e-13 * ref.M_terms) << "i = " << i;
       // B_i from setup_finish against the minimum-norm solution of the

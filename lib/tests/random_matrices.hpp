@@ -1,6 +1,6 @@
 #pragma once
 // Random test matrices for the small per-particle factorisations
-// (small_svd_test.cpp, small_qr_test.cpp): entries uniform in [-1, 1], and
+// (small_svd_test.cpp, square_system_test.cpp): entries uniform in [-1, 1], and
 // random orthogonal matrices to build matrices of chosen singular values.
 #include <Eigen/Core>
 #include <Eigen/QR>

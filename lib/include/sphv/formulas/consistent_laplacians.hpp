@@ -23,8 +23,12 @@
 // basis H of y_c y_d): the two coincide where Q_i = 0 (a symmetric
 // neighbourhood, e.g. a lattice interior), and the moment form is not
 // exact for quadratics elsewhere. Both B_i are the minimum-norm solutions
-// of d(d+1)/2 equations in d^2 unknowns (every T_ij is symmetric, so the
-// minimum-norm B_i is too).
+// of d(d+1)/2 equations in d^2 unknowns. Every T_ij is symmetric, so every
+// column of the system lies in the d(d+1)/2-dimensional space of symmetric
+// matrices, and so does the minimum-norm B_i: in an orthonormal basis U of
+// that space (E_cc, and (E_cd + E_dc)/sqrt 2 for c < d) the system is square,
+// A_s = U^T A, with A's singular values, and B_i = U A_s^-T target is its
+// only solution (docs/method.md §7).
 //
 // Undefined (NaN, counted like the corrected gradient's) where the moment
 // matrix L_i^-1 or the d(d+1)/2 x d^2 system for B_i has a condition number
@@ -32,10 +36,14 @@
 //
 // Per pair: the moment sums as four symmetric tensors (Setup), 16 sums in 2D
 // and 41 in 3D; the weight c_ij from phi_ij = W'/r, without |r_ij|.
-// Per particle: B_i by the QR of the d^2 x d(d+1)/2 system (small_qr.hpp),
-// and each condition test decided by norms where they decide it, by the SVD
-// (small_svd.hpp) only in the band where they do not
-// (detail::well_conditioned).
+// Per particle: B_i from the inverse of the square d(d+1)/2 system (3 x 3
+// in 2D, 6 x 6 in 3D; inverse_or_nan, gradients.hpp), whose Frobenius norm
+// the condition test needs anyway, and each condition test decided by norms
+// where they decide it, by the SVD (small_svd.hpp) only in the band where
+// they do not (detail::well_conditioned). With the Householder QR of the
+// d^2 x d(d+1)/2 system instead, a chain of square roots and divisions, both
+// formulas took 1.3-1.4x as long in 2D and 1.07-1.15x in 3D (README, "the
+// ninth pass").
 #include <Eigen/LU>
 #include <algorithm>
 #include <array>
@@ -43,9 +51,9 @@
 #include <optional>
 #include <string_view>
 
+#include "sphv/formulas/gradients.hpp"
 #include "sphv/formulas/monomials.hpp"
 #include "sphv/formulas/pair.hpp"
-#include "sphv/formulas/small_qr.hpp"
 #include "sphv/formulas/small_svd.hpp"
 
 namespace sphv {
@@ -76,12 +84,13 @@ inline bool well_conditioned(double largest, double smallest, double terms) {
 
 /// well_conditioned(sigma_max, sigma_min, terms) of a matrix with n columns,
 /// from its Frobenius norm F = ||A||_F and G = ||A^+||_F alone: sigma_max
-/// lies in [F / sqrt(n), F] and sigma_min in [1 / G, sqrt(n) / G]
-/// (small_qr.hpp). Where every value in those ranges gives the same answer,
-/// that is the answer; otherwise none (std::nullopt), which happens only for
-/// condition numbers within a factor n (1 + kSlack) of kMomentConditionLimit.
+/// lies in [F / sqrt(n), F] and sigma_min in [1 / G, sqrt(n) / G] (from
+/// F^2 = sum sigma_k^2 and G^2 = sum sigma_k^-2). Where every value in those
+/// ranges gives the same answer, that is the answer; otherwise none
+/// (std::nullopt), which happens only for condition numbers within a factor
+/// n (1 + kSlack) of kMomentConditionLimit.
 /// kSlack covers the rounding of F and G themselves, about kappa * 1e-16
-/// relative, at most 3e-8 where the bounds decide. G infinite (R singular)
+/// relative, at most 3e-8 where the bounds decide. G infinite (A singular)
 /// decides "beyond" unless A and the terms are all zero; G NaN decides nothing.
 inline std::optional<bool> conditioning_from_bounds(double frobenius, double inverse_frobenius, int columns,
                                                     double terms) {
@@ -110,7 +119,17 @@ bool well_conditioned(const Eigen::Matrix<double, Rows, Cols>& A, double inverse
 template <int D, bool kGradientInMoments>
 struct FatehiManzariFamily {
   static constexpr int K = D * (D + 1) / 2;  ///< basis quadratics y_c y_d, c <= d
-  using Moments = Eigen::Matrix<double, D * D, K>;
+  /// Row r of a matrix in the symmetric basis U is the entry (c, d) = the
+  /// quadratic r's indices, times this: U_r = E_cc, or (E_cd + E_dc)/sqrt 2.
+  static constexpr std::array<double, K> kBasisScale = [] {
+    std::array<double, K> w{};
+    for (int r = 0; r < K; ++r) {
+      const auto [c, d] = Monomials<D, 2>::tuples[static_cast<std::size_t>(r)];
+      w[static_cast<std::size_t>(r)] = c == d ? 1.0 : 1.4142135623730951;  // sqrt 2, rounded
+    }
+    return w;
+  }();
+  using Square = Eigen::Matrix<double, K, K>;
   struct Setup {
     // The moment sums as symmetric tensors (monomials.hpp). For a radial
     // kernel gradW_ij = phi_ij r_ij (phi = W'/r), so with x = r_ij, w_j =
@@ -145,20 +164,21 @@ struct FatehiManzariFamily {
     st.M_terms += std::abs(w) * p.r2;  // |V_j gradW_ij| |r_ij|
   }
 
-  /// The sums as the matrices of docs/method.md §7: M (D x D), Q (D^2 x D),
-  /// P (D^2 x K), s (D x K), with vec(T) ordered as Eigen stores T.
+  /// The sums as the matrices of docs/method.md §7, those with a vec(T) side
+  /// in the symmetric basis (U^T Q, U^T P; kBasisScale): M (D x D), Q
+  /// (K x D), P (K x K), s (D x K).
   struct Unfolded {
     Mat<D> M;
-    Eigen::Matrix<double, D * D, D> Q;
-    Moments P;
+    Eigen::Matrix<double, K, D> Q;
+    Square P;
     Eigen::Matrix<double, D, K> s;
   };
   /// Where each entry of the unfolded matrices (column-major) lives in the
   /// tensors, computed once at compile time.
   struct UnfoldIndex {
     std::array<int, D * D> M{};
-    std::array<int, D * D * D> Q{};
-    std::array<int, D * D * K> P{};
+    std::array<int, K * D> Q{};
+    std::array<int, K * K> P{};
     std::array<int, D * K> s{};
   };
   static constexpr UnfoldIndex kUnfold = [] {
@@ -168,25 +188,28 @@ struct FatehiManzariFamily {
     UnfoldIndex at;
     const auto put = [](auto& table, int n, int value) { table[static_cast<std::size_t>(n)] = value; };
     for (int a = 0; a < D; ++a)
-      for (int b = 0; b < D; ++b) {
-        put(at.M, a + D * b, M2::index({a, b}));
-        for (int c = 0; c < D; ++c) put(at.Q, a + D * b + D * D * c, M3::index({a, b, c}));
-      }
+      for (int b = 0; b < D; ++b) put(at.M, a + D * b, M2::index({a, b}));
     for (int k = 0; k < K; ++k) {
       const auto [c, d] = M2::tuples[static_cast<std::size_t>(k)];
-      for (int a = 0; a < D; ++a) {
-        put(at.s, a + D * k, M3::index({a, c, d}));
-        for (int b = 0; b < D; ++b) put(at.P, a + D * b + D * D * k, M4::index({a, b, c, d}));
+      for (int a = 0; a < D; ++a) put(at.s, a + D * k, M3::index({a, c, d}));
+    }
+    for (int r = 0; r < K; ++r) {  // row r: the entry (a, b) of vec(T), in the basis U
+      const auto [a, b] = M2::tuples[static_cast<std::size_t>(r)];
+      for (int c = 0; c < D; ++c) put(at.Q, r + K * c, M3::index({a, b, c}));
+      for (int k = 0; k < K; ++k) {
+        const auto [c, d] = M2::tuples[static_cast<std::size_t>(k)];
+        put(at.P, r + K * k, M4::index({a, b, c, d}));
       }
     }
     return at;
   }();
   static Unfolded unfold(const Setup& st) {
     Unfolded u;
-    for (int n = 0; n < D * D; ++n) u.M.data()[n] = -st.m2[kUnfold.M[static_cast<std::size_t>(n)]];
-    for (int n = 0; n < D * D * D; ++n) u.Q.data()[n] = st.q3[kUnfold.Q[static_cast<std::size_t>(n)]];
-    for (int n = 0; n < D * D * K; ++n) u.P.data()[n] = -st.p4[kUnfold.P[static_cast<std::size_t>(n)]];
-    for (int n = 0; n < D * K; ++n) u.s.data()[n] = st.s3[kUnfold.s[static_cast<std::size_t>(n)]];
+    const auto at = [](const auto& table, int n) { return table[static_cast<std::size_t>(n)]; };
+    for (int n = 0; n < D * D; ++n) u.M.data()[n] = -st.m2[at(kUnfold.M, n)];
+    for (int n = 0; n < K * D; ++n) u.Q.data()[n] = at(kBasisScale, n % K) * st.q3[at(kUnfold.Q, n)];
+    for (int n = 0; n < K * K; ++n) u.P.data()[n] = -at(kBasisScale, n % K) * st.p4[at(kUnfold.P, n)];
+    for (int n = 0; n < D * K; ++n) u.s.data()[n] = st.s3[at(kUnfold.s, n)];
     return u;
   }
 
@@ -194,18 +217,23 @@ struct FatehiManzariFamily {
     const Unfolded m = unfold(st);
     const Mat<D> L = m.M.inverse();  // non-finite where M is singular: the test below fails
     if (!detail::well_conditioned(m.M, L.norm(), st.M_terms)) return;  // B, u stay NaN
-    Moments A = 2.0 * m.P;  // column k: the matrix B_i meets for quadratic k
+    Square A = 2.0 * m.P;  // column k: the matrix B_i meets for quadratic k, in the basis U
     if constexpr (kGradientInMoments) A -= 2.0 * m.Q * (L * m.s);
-    Eigen::Matrix<double, K, 1> target;
-    int k = 0;
-    for (int c = 0; c < D; ++c)
-      for (int d = c; d < D; ++d, ++k) target[k] = c == d ? 2.0 : 0.0;
-    // Minimum-norm vec(B) with A^T vec(B) = target, by the QR of A.
-    const auto qr = small_qr(A);
-    if (!detail::well_conditioned(A, qr.inverse_frobenius(), 2.0 * m.P.norm())) return;
-    const Eigen::Matrix<double, D * D, 1> b = qr.min_norm_transposed_solve(target);
-    st.B = Eigen::Map<const Mat<D>>(b.data());
-    const Vec<D> t = 2.0 * m.Q.transpose() * b;
+    const Square X = inverse_or_nan<K>(A);  // non-finite where A is singular: the test below fails
+    if (!detail::well_conditioned(A, X.norm(), 2.0 * m.P.norm())) return;
+    // A^T beta = target (2 for y_c y_c, 0 for c != d), so beta is the sum
+    // of X's rows c c, times 2; B = U beta.
+    Eigen::Matrix<double, K, 1> beta = Eigen::Matrix<double, K, 1>::Zero();
+    for (int r = 0; r < K; ++r) {
+      const auto [c, d] = Monomials<D, 2>::tuples[static_cast<std::size_t>(r)];
+      if (c == d) beta += 2.0 * X.row(r).transpose();
+    }
+    for (int r = 0; r < K; ++r) {
+      const auto [c, d] = Monomials<D, 2>::tuples[static_cast<std::size_t>(r)];
+      st.B(c, d) = st.B(d, c) = c == d ? beta[r] : beta[r] * 0.7071067811865476;  // 1 / sqrt 2
+    }
+    // t = 2 Q^T vec(B) = 2 (U^T Q)^T beta.
+    const Vec<D> t = 2.0 * m.Q.transpose() * beta;
     st.u = L.transpose() * t;
     st.defined = true;
   }

@@ -61,18 +61,24 @@ template <int D>
 }
 }  // namespace detail
 
-/// L = M^-1, or NaN entries where M is singular.
+/// L = M^-1, or NaN entries where M is singular. Also the consistent
+/// Laplacians' square systems (consistent_laplacians.hpp), up to 6 x 6:
+/// above 4 x 4, where Eigen has no closed form, always by the LU.
 template <int D>
 inline Mat<D> inverse_or_nan(const Mat<D>& M) {
-  const double scale = M.cwiseAbs().maxCoeff();
-  double scale_d = scale;
-  for (int k = 1; k < D; ++k) scale_d *= scale;
-  Mat<D> inv;
-  double det = 0.0;
-  bool invertible = false;
-  M.computeInverseAndDetWithCheck(inv, det, invertible, kClearlyInvertible * scale_d);
-  if (invertible) return inv;
-  return detail::inverse_by_full_pivot_lu<D>(M);
+  if constexpr (D > 4) {
+    return M.partialPivLu().inverse();
+  } else {
+    const double scale = M.cwiseAbs().maxCoeff();
+    double scale_d = scale;
+    for (int k = 1; k < D; ++k) scale_d *= scale;
+    Mat<D> inv;
+    double det = 0.0;
+    bool invertible = false;
+    M.computeInverseAndDetWithCheck(inv, det, invertible, kClearlyInvertible * scale_d);
+    if (invertible) return inv;
+    return detail::inverse_by_full_pivot_lu<D>(M);
+  }
 }
 
 /// inverse_or_nan<2> of the symmetric matrix [a b; b d], bit for bit, from
