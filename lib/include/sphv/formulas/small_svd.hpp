@@ -1,9 +1,10 @@
 #pragma once
 // The SVD of the consistent Laplacians' small per-particle matrices
-// (consistent_laplacians.hpp): M_i (D x D) and the D^2 x D(D+1)/2 system for
-// B_i, 4 x 3 in 2D and 9 x 6 in 3D. Since 0.2 the formulas solve for B_i by
-// a QR (small_qr.hpp) and call this only where norm bounds cannot decide
-// their condition test, within a factor of the limit.
+// (consistent_laplacians.hpp): M_i (D x D) and the square system for B_i in
+// the basis of symmetric matrices, 3 x 3 in 2D and 6 x 6 in 3D. Since 0.2
+// the formulas solve for B_i through that system's inverse and call this
+// only where norm bounds cannot decide their condition test, within a
+// factor of the limit.
 //
 // One-sided (Hestenes) Jacobi: rotate pairs of columns of A until every pair
 // is orthogonal; then A V = U Sigma, the columns' norms are the singular
