@@ -2,7 +2,10 @@
 // entries (symmetric_inverse_or_nan, formulas/gradients.hpp) against
 // inverse_or_nan<2> of the mirrored matrix: the same bits, including the
 // matrices near, at and beyond the closed form's threshold, where both fall
-// back to the full-pivoting LU, and non-finite ones.
+// back to the full-pivoting LU, and non-finite ones. And the 3 x 3 closed
+// form written out in scalars (detail::closed_form_inverse_3) against
+// Eigen's computeInverseAndDetWithCheck, which it restates: the same bits
+// and the same verdict.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -63,6 +66,43 @@ TEST(MomentInverse, AgreesOnNonFiniteEntries) {
     expect_same_as_general(1.0, x, 1.0);
     expect_same_as_general(1.0, 0.5, x);
   }
+}
+
+void expect_same_as_eigen_3(const Mat<3>& M, double threshold) {
+  Mat<3> eigen_inverse = Mat<3>::Zero(), ours = Mat<3>::Zero();
+  double det = 0.0;
+  bool eigen_invertible = false;
+  M.computeInverseAndDetWithCheck(eigen_inverse, det, eigen_invertible, threshold);
+  const bool invertible = detail::closed_form_inverse_3(M, threshold, ours);
+  EXPECT_EQ(invertible, eigen_invertible) << M;
+  if (invertible && eigen_invertible) {
+    EXPECT_EQ(std::memcmp(ours.data(), eigen_inverse.data(), sizeof(double) * 9), 0) << "M\n"
+                                                                                      << M << "\nEigen\n"
+                                                                                      << eigen_inverse << "\nours\n"
+                                                                                      << ours;
+  }
+}
+
+TEST(MomentInverse, ThreeByThreeClosedFormIsEigensBitForBit) {
+  std::mt19937 rng(20261225);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), decade(-12.0, 12.0);
+  for (int n = 0; n < 20000; ++n) {
+    const double s = std::pow(10.0, decade(rng));
+    Mat<3> M;
+    for (int k = 0; k < 9; ++k) M.data()[k] = s * u(rng);
+    expect_same_as_eigen_3(M, 0.0);
+    expect_same_as_eigen_3(M, kClearlyInvertible * s * s * s);
+    // A nearly dependent third column: the determinant crosses the threshold.
+    Mat<3> N = M;
+    N.col(2) = 0.3 * M.col(0) - 2.0 * M.col(1) + std::pow(10.0, -decade(rng) / 2.0 - 6.0) * M.col(2);
+    const double scale = N.cwiseAbs().maxCoeff();
+    expect_same_as_eigen_3(N, kClearlyInvertible * scale * scale * scale);
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Mat<3> with_nan = Mat<3>::Identity();
+  with_nan(1, 2) = nan;
+  expect_same_as_eigen_3(with_nan, 1e-8);
+  expect_same_as_eigen_3(Mat<3>::Zero(), 0.0);
 }
 
 }  // namespace

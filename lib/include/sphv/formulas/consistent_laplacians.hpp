@@ -89,27 +89,43 @@ inline bool well_conditioned(double largest, double smallest, double terms) {
 /// ranges gives the same answer, that is the answer; otherwise none
 /// (std::nullopt), which happens only for condition numbers within a factor
 /// n (1 + kSlack) of kMomentConditionLimit.
-/// kSlack covers the rounding of F and G themselves, about kappa * 1e-16
-/// relative, at most 3e-8 where the bounds decide. G infinite (A singular)
-/// decides "beyond" unless A and the terms are all zero; G NaN decides nothing.
-inline std::optional<bool> conditioning_from_bounds(double frobenius, double inverse_frobenius, int columns,
-                                                    double terms) {
+/// The test takes the squares F^2, G^2 and terms^2 and compares products:
+/// 1 / G and sqrt(n) / G become products by G^2, with no square root or
+/// division, each a latency the per-particle finish waited on (README, "the
+/// tenth pass"). kSlack covers the rounding of F and G themselves, about
+/// kappa * 1e-16 relative, at most 3e-8 where the bounds decide. G infinite
+/// (A singular) decides "beyond" unless A and the terms are all zero; G NaN
+/// decides nothing.
+inline std::optional<bool> conditioning_from_bounds(double frobenius2, double inverse_frobenius2, int columns,
+                                                    double terms2) {
   constexpr double kSlack = 1e-6;
-  const double root_n = std::sqrt(static_cast<double>(columns));
-  const double least_sigma_min = 1.0 / inverse_frobenius, most_sigma_min = root_n / inverse_frobenius;
-  const double least_smax = std::max(frobenius / root_n, terms), most_smax = std::max(frobenius, terms);
-  if (least_sigma_min > 0.0 && least_sigma_min * kMomentConditionLimit >= most_smax * (1.0 + kSlack)) return true;
-  if (most_sigma_min * kMomentConditionLimit * (1.0 + kSlack) < least_smax) return false;
+  constexpr double kLimit2 = kMomentConditionLimit * kMomentConditionLimit;
+  constexpr double kSlack2 = (1.0 + kSlack) * (1.0 + kSlack);
+  const double n = static_cast<double>(columns);
+  // sigma_min >= 1 / G and sigma_max <= max(F, terms):
+  // 1/G * limit >= max(F, terms) (1 + kSlack), squared.
+  if (kLimit2 >= inverse_frobenius2 * std::max(frobenius2, terms2) * kSlack2) return true;
+  // sigma_min <= sqrt(n) / G and sigma_max >= max(F / sqrt(n), terms):
+  // sqrt(n)/G * limit * (1 + kSlack) < max(F / sqrt(n), terms), squared.
+  if (n * kLimit2 * kSlack2 < inverse_frobenius2 * std::max(frobenius2 / n, terms2)) return false;
   return std::nullopt;
 }
 
-/// Whether matrix A, given ||A^+||_F, is within kMomentConditionLimit: by
-/// the bounds where they decide, by A's SVD (small_svd.hpp) where not.
+/// The SVD's verdict, out of line: the rare path of well_conditioned below.
 template <int Rows, int Cols>
-bool well_conditioned(const Eigen::Matrix<double, Rows, Cols>& A, double inverse_frobenius, double terms) {
-  if (const auto decided = conditioning_from_bounds(A.norm(), inverse_frobenius, Cols, terms)) return *decided;
+[[gnu::noinline]] bool well_conditioned_by_svd(const Eigen::Matrix<double, Rows, Cols>& A, double terms) {
   const auto svd = small_svd(A);
   return well_conditioned(svd.largest(), svd.smallest(), terms);
+}
+
+/// Whether matrix A, given ||A^+||_F^2, is within kMomentConditionLimit: by
+/// the bounds where they decide, by A's SVD (small_svd.hpp) where not.
+/// terms^2 is the square of well_conditioned's `terms`.
+template <int Rows, int Cols>
+bool well_conditioned(const Eigen::Matrix<double, Rows, Cols>& A, double inverse_frobenius2, double terms2) {
+  if (const auto decided = conditioning_from_bounds(A.squaredNorm(), inverse_frobenius2, Cols, terms2))
+    return *decided;
+  return well_conditioned_by_svd(A, std::sqrt(terms2));
 }
 }  // namespace detail
 
@@ -216,11 +232,11 @@ struct FatehiManzariFamily {
   static void setup_finish(Setup& st, const auto& /*row*/) {
     const Unfolded m = unfold(st);
     const Mat<D> L = m.M.inverse();  // non-finite where M is singular: the test below fails
-    if (!detail::well_conditioned(m.M, L.norm(), st.M_terms)) return;  // B, u stay NaN
+    if (!detail::well_conditioned(m.M, L.squaredNorm(), st.M_terms * st.M_terms)) return;  // B, u stay NaN
     Square A = 2.0 * m.P;  // column k: the matrix B_i meets for quadratic k, in the basis U
     if constexpr (kGradientInMoments) A -= 2.0 * m.Q * (L * m.s);
     const Square X = inverse_or_nan<K>(A);  // non-finite where A is singular: the test below fails
-    if (!detail::well_conditioned(A, X.norm(), 2.0 * m.P.norm())) return;
+    if (!detail::well_conditioned(A, X.squaredNorm(), 4.0 * m.P.squaredNorm())) return;
     // A^T beta = target (2 for y_c y_c, 0 for c != d), so beta is the sum
     // of X's rows c c, times 2; B = U beta.
     Eigen::Matrix<double, K, 1> beta = Eigen::Matrix<double, K, 1>::Zero();

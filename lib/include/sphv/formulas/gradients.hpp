@@ -2,11 +2,13 @@
 // The gradient formulas of docs/method.md §3, one descriptor each (pair.hpp
 // says what a descriptor holds). grad f_i from the values f_j of a scalar field.
 #include <Eigen/LU>
+#include <cmath>
 #include <limits>
 #include <string_view>
 
 #include "sphv/formulas/monomials.hpp"
 #include "sphv/formulas/pair.hpp"
+#include "sphv/formulas/small_inverse.hpp"
 
 namespace sphv::formula {
 
@@ -61,21 +63,54 @@ template <int D>
 }
 }  // namespace detail
 
+namespace detail {
+/// Eigen's closed-form 3 x 3 inverse with its determinant test
+/// (computeInverseAndDetWithCheck, InverseImpl.h: cofactors, the determinant
+/// from the first column, then cofactor (j, i) / det), operation for
+/// operation, so bit for bit, with the entries read once into scalars.
+/// Eigen's code, as GCC compiles it here, stores the first two cofactors as
+/// two 8-byte values and reads them back as one 16-byte pair, a failed
+/// store-to-load forwarding: `perf` put a quarter of inverse_or_nan<3> on
+/// that load, and inverse_or_nan<3> at 12 % of the 2D fm-exact Laplacian
+/// (README, "the tenth pass"; symmetric_inverse_or_nan below is the 2 x 2 case).
+inline bool closed_form_inverse_3(const Mat<3>& M, double threshold, Mat<3>& inverse) {
+  const double m00 = M(0, 0), m01 = M(0, 1), m02 = M(0, 2);
+  const double m10 = M(1, 0), m11 = M(1, 1), m12 = M(1, 2);
+  const double m20 = M(2, 0), m21 = M(2, 1), m22 = M(2, 2);
+  // cofactor (i, j) = m(i+1, j+1) m(i+2, j+2) - m(i+1, j+2) m(i+2, j+1), indices mod 3
+  const double c00 = m11 * m22 - m12 * m21, c10 = m21 * m02 - m22 * m01, c20 = m01 * m12 - m02 * m11;
+  const double det = (c00 * m00 + c10 * m10) + c20 * m20;
+  if (!(std::abs(det) > threshold)) return false;
+  const double invdet = 1.0 / det;
+  const double c01 = m12 * m20 - m10 * m22, c11 = m22 * m00 - m20 * m02, c21 = m02 * m10 - m00 * m12;
+  const double c02 = m10 * m21 - m11 * m20, c12 = m20 * m01 - m21 * m00, c22 = m00 * m11 - m01 * m10;
+  inverse << c00 * invdet, c10 * invdet, c20 * invdet,  //
+      c01 * invdet, c11 * invdet, c21 * invdet,         //
+      c02 * invdet, c12 * invdet, c22 * invdet;
+  return true;
+}
+}  // namespace detail
+
 /// L = M^-1, or NaN entries where M is singular. Also the consistent
 /// Laplacians' square systems (consistent_laplacians.hpp), up to 6 x 6:
-/// above 4 x 4, where Eigen has no closed form, always by the LU.
+/// above 4 x 4, where Eigen has no closed form, always by Gauss-Jordan
+/// elimination (small_inverse.hpp).
 template <int D>
 inline Mat<D> inverse_or_nan(const Mat<D>& M) {
   if constexpr (D > 4) {
-    return M.partialPivLu().inverse();
+    return gauss_jordan_inverse<D>(M);
   } else {
     const double scale = M.cwiseAbs().maxCoeff();
     double scale_d = scale;
     for (int k = 1; k < D; ++k) scale_d *= scale;
     Mat<D> inv;
-    double det = 0.0;
     bool invertible = false;
-    M.computeInverseAndDetWithCheck(inv, det, invertible, kClearlyInvertible * scale_d);
+    if constexpr (D == 3) {
+      invertible = detail::closed_form_inverse_3(M, kClearlyInvertible * scale_d, inv);
+    } else {
+      double det = 0.0;
+      M.computeInverseAndDetWithCheck(inv, det, invertible, kClearlyInvertible * scale_d);
+    }
     if (invertible) return inv;
     return detail::inverse_by_full_pivot_lu<D>(M);
   }
