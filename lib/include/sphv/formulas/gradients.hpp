@@ -61,9 +61,7 @@ template <int D>
   lu.setThreshold(std::numeric_limits<double>::epsilon() * D);  // Eigen's default, set explicitly
   return lu.isInvertible() ? Mat<D>(lu.inverse()) : Mat<D>::Constant(kNaN);
 }
-}  // namespace detail
 
-namespace detail {
 /// Eigen's closed-form 3 x 3 inverse with its determinant test
 /// (computeInverseAndDetWithCheck, InverseImpl.h: cofactors, the determinant
 /// from the first column, then cofactor (j, i) / det), operation for
