@@ -22,6 +22,18 @@ if(SPHV_WITH_PETSC)
 endif()
 target_compile_features(sphv PUBLIC cxx_std_20)
 set_target_properties(sphv PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# operators.cpp instantiates every formula with every kernel shape, so it is
+# a large unit, and GCC lets inlining grow a large unit by 40 % only
+# (--param inline-unit-growth). Past that budget the per-pair calls of the
+# loops (the pair's constructor, gradW, a formula's combine) stay out of
+# line, and which ones depends on everything else in the unit: with the rows
+# taken in pairs (formulas/evaluate.hpp) the 2D corrected divergence went
+# 40 -> 59 ms without its code changing. Lifting the budget keeps every
+# loop's code independent of its neighbours' (README, "the eleventh pass").
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/src/operators.cpp"
+    PROPERTIES COMPILE_OPTIONS "--param=inline-unit-growth=1000")
+endif()
 
 # --- install and export: find_package(sphv) gives sphv::sphv ---------------
 include(GNUInstallDirs)

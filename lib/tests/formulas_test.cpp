@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <set>
 #include <string>
@@ -203,6 +204,81 @@ TEST(Formulas, RegistriesNameEveryFormulaOnce) {
   EXPECT_TRUE(has_pair_weights(LaplacianFormula::FmExact));
   EXPECT_EQ(parse_laplacian_formula("fm-exact"), LaplacianFormula::FmExact);
   EXPECT_EQ(parse_divergence_formula("corrected"), DivergenceFormula::Corrected);
+}
+
+/// evaluate<F> takes the rows two at a time (evaluate_two_rows); each row
+/// keeps the bits of evaluate_row, the row alone: the same sums in the same
+/// order. Every registered formula and the test-only two-pass one, every
+/// kernel, 2D and 3D, an odd and an even number of rows, and a selection
+/// that pairs each row with another partner (rows of different lengths:
+/// the band's edge has fewer neighbours).
+/// Bit for bit, entry by entry, except that a NaN equals any NaN: which
+/// operand's NaN an x86 instruction passes on (its sign, its payload)
+/// depends on the operand order GCC chose, which differs between this test's
+/// build of a loop and the library's.
+template <class T>
+bool same_bits_or_both_nan(const T& a, const T& b) {
+  if constexpr (std::is_arithmetic_v<T>) {
+    return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof(T)) == 0;
+  } else {
+    for (Eigen::Index c = 0; c < a.size(); ++c)
+      if (!same_bits_or_both_nan(a[c], b[c])) return false;
+    return true;
+  }
+}
+
+template <int D>
+void expect_rows_in_pairs_are_rows_alone(KernelType k, std::size_t& compared) {
+  const auto s = jittered<D>(k, D == 2 ? 0.1 : 0.25, 9);
+  const auto d = s.d();
+  const auto v = formula::view_of(d);
+  std::vector<double> f(s.ps.size());
+  std::vector<Vec<D>> w(s.ps.size());
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    f[i] = std::sin(3.0 * s.ps.x[i][0]) * std::exp(s.ps.x[i][1]);
+    for (int c = 0; c < D; ++c) w[i][c] = std::cos(2.0 * s.ps.x[i][(c + 1) % D]) + c;
+  }
+  std::vector<Index> odd;  // every third particle, backwards: new partners, an odd count
+  for (std::size_t i = s.ps.size(); i-- > 0;)
+    if (i % 3 == 1) odd.push_back(static_cast<Index>(i));
+  if (odd.size() % 2 == 0) odd.pop_back();
+  const std::vector<Index> even(odd.begin() + 1, odd.end());
+  auto check = [&]<class F, class Value>(std::span<const Value> field) {
+    if constexpr (requires { F::undefined_for(KernelType{}); })
+      if (F::undefined_for(k)) return;  // evaluate's values are NaN, evaluate_row's undefined
+    std::vector<decltype(formula::evaluate<F>(d, field))> results;
+    results.push_back(formula::evaluate<F>(d, field));
+    results.push_back(formula::evaluate<F>(v, d.W, field, RowSelection(odd)));
+    results.push_back(formula::evaluate<F>(v, d.W, field, RowSelection(even)));
+    const std::vector<Index>* selections[] = {nullptr, &odd, &even};
+    formula::visit_loop(d.ps, d.W, [&]<bool Wrap>(const auto& K) {
+      for (std::size_t r = 0; r < results.size(); ++r) {
+        const auto& got = results[r];
+        for (std::size_t q = 0; q < got.size(); ++q) {
+          const std::size_t i = selections[r] ? (*selections[r])[q] : q;
+          const auto alone = formula::evaluate_row<F, Wrap>(v, K, field, i);
+          ASSERT_TRUE(same_bits_or_both_nan(alone, got[q]))
+              << F::name << " " << kernel_name(k) << " D=" << D << " selection " << r << " row " << i;
+          ++compared;
+        }
+      }
+    });
+  };
+  const std::span<const double> fs(f);
+  const std::span<const Vec<D>> ws(w);
+  GradientFormulas::for_each<D>([&]<class F, auto>() { check.template operator()<F>(fs); });
+  LaplacianFormulas::for_each<D>([&]<class F, auto>() { check.template operator()<F>(fs); });
+  DivergenceFormulas::for_each<D>([&]<class F, auto>() { check.template operator()<F>(ws); });
+  check.template operator()<CentredLeastSquaresGradient<D>>(fs);
+}
+
+TEST(Formulas, RowsTakenInPairsHaveTheBitsOfEachRowAlone) {
+  std::size_t compared = 0;
+  for (KernelType k : kAllKernels) {
+    expect_rows_in_pairs_are_rows_alone<2>(k, compared);
+    expect_rows_in_pairs_are_rows_alone<3>(k, compared);
+  }
+  EXPECT_GT(compared, 100000u);  // every formula and kernel ran
 }
 
 /// A selection of rows gives those rows of the whole result, bit for bit

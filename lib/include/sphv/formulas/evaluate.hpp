@@ -164,60 +164,129 @@ inline constexpr bool kSetupHasOwnPass =
     (detail::setup_passes<F>() > 1 ||
      (kLinear<F, P> ? detail::kCoefficientReadsSetup<F, P> : detail::kTermReadsSetup<F, P, Value>));
 
+namespace detail {
+/// The type of a row's sum: what a pair contributes.
+template <class F, class P, class Value, bool Linear>
+struct SumOf {
+  using type = decltype(combine<F>(plain(std::declval<Value>() - std::declval<Value>()),
+                                   coefficient_of<F>(std::declval<const typename F::Setup&>(),
+                                                     std::declval<const P&>())));
+};
+template <class F, class P, class Value>
+struct SumOf<F, P, Value, false> {
+  using type = decltype(term_of<F>(std::declval<const typename F::Setup&>(), std::declval<const P&>(),
+                                   std::declval<const Value&>(), std::declval<const Value&>()));
+};
+
+/// One row of formula F being summed: particle i's setup and sum, and the
+/// row's pairs as positions k = 0 .. count-1 of its neighbour list. K is a
+/// KernelOf; Wrap = false if the set has no periodic direction.
+template <class F, bool Wrap, class K, int D, class Value>
+class RowSum {
+ public:
+  using P = Pair<D, K, Wrap>;
+  using Setup = typename F::Setup;
+  static constexpr bool kLinearRow = kLinear<F, P>;
+  // The setup is summed in the same pass as the terms unless they need it.
+  static constexpr bool kOwnPass = kSetupHasOwnPass<F, P, Value>;
+  static constexpr bool kFused = kHasSetup<F> && !kOwnPass;
+  // Whether the pairs include i itself (pair.hpp: self_pair_vanishes). The
+  // self pair adds exactly +-0 to the setup and the sum (F says so), which
+  // leaves their bits as they were (a sum that starts at +0 is never -0):
+  // no search for i. Searching for it, or branching on it, mispredicts about
+  // once per row of a disordered set. A linear formula's self pair otherwise
+  // contributes (f_i - f_i) c_ii = 0 (its coefficient may not even be finite
+  // there: spiky's lapW(0)), so it is skipped; any other formula's terms
+  // include it.
+  static constexpr bool kWithSelf = !kLinearRow || self_pair_vanishes<F, K>();
+
+  // Forced inline, each of them: out of line, the row's setup and sum live
+  // in memory and every pair is a call (2-7x slower, measured when
+  // operators.cpp ran out of GCC's inlining budget; lib/CMakeLists.txt).
+  [[gnu::always_inline]] RowSum(const View<D>& v, const K& W, const Value* f, std::size_t i)
+      : W_(W), row_(v, i), f_i_(f[i]), first_(v.nl.indices.data() + v.nl.offsets[i]),
+        count_(v.nl.offsets[i + 1] - v.nl.offsets[i]), self_at_(count_) {
+    if constexpr (kOwnPass) run_setup<F, Wrap>(s_, W_, row_);
+    if constexpr (!kWithSelf) {
+      // The row is sorted: i is found once, and position k >= self_at_ skips it.
+      const Index* const last = first_ + count_;
+      const Index* const self = std::lower_bound(first_, last, static_cast<Index>(i));
+      if (self != last && *self == i) {
+        self_at_ = static_cast<std::size_t>(self - first_);
+        --count_;
+      }
+    }
+  }
+
+  /// The number of pairs add takes.
+  [[gnu::always_inline]] std::size_t count() const { return count_; }
+
+  /// Adds the row's pair at position k < count(); f is the field.
+  [[gnu::always_inline]] void add(std::size_t k, const Value* f) {
+    const std::size_t j = kWithSelf ? first_[k] : first_[k + (k >= self_at_ ? 1 : 0)];
+    const P p(row_, W_, j);
+    if constexpr (kFused)
+      if (kLinearRow || j != row_.i) setup_pair_of<F>(s_, p, 0);  // linear: i only if kWithSelf
+    if constexpr (kLinearRow)
+      sum_ += combine<F>(plain(f[j] - f_i_), coefficient_of<F>(s_, p));
+    else
+      sum_ += term_of<F>(s_, p, f_i_, f[j]);
+  }
+
+  /// The row's value, once every pair is added.
+  [[gnu::always_inline]] auto result() {
+    if constexpr (kFused) setup_finish_of<F>(s_, row_, 0);
+    return finish_of<F>(s_, row_, sum_);
+  }
+
+ private:
+  using Sum = typename SumOf<F, P, Value, kLinearRow>::type;
+
+  const K& W_;
+  Row<D> row_;
+  Setup s_{};
+  Value f_i_;
+  Sum sum_ = zero<Sum>();
+  const Index* first_;
+  std::size_t count_, self_at_;
+};
+}  // namespace detail
+
 /// Formula F at particle i: finish(sum over the neighbour row). K is a
 /// KernelOf; Wrap = false if the set has no periodic direction.
 template <class F, bool Wrap = true, class K, int D, class Value>
 auto evaluate_row(const View<D>& v, const K& kernel, std::span<const Value> field, std::size_t i) {
   const K W = kernel;  // a local copy: its constants live in registers
-  using P = Pair<D, K, Wrap>;
-  using Setup = typename F::Setup;
-  constexpr bool linear = kLinear<F, P>;
-  // The setup is summed in the same pass as the terms unless they need it.
-  constexpr bool own_pass = kSetupHasOwnPass<F, P, Value>;
-  constexpr bool fused = detail::kHasSetup<F> && !own_pass;
-
-  const Row<D> row(v, i);
-  Setup s{};
-  if constexpr (own_pass) detail::run_setup<F, Wrap>(s, W, row);
-  const Value f_i = field[i];
   const Value* f = field.data();
-  auto contribution = [&](const P& p) {
-    if constexpr (linear)
-      return detail::combine<F>(detail::plain(f[p.j] - f_i), detail::coefficient_of<F>(s, p));
-    else
-      return detail::term_of<F>(s, p, f_i, f[p.j]);
-  };
-  using Sum = std::invoke_result_t<decltype(contribution), const P&>;
-  Sum sum = detail::zero<Sum>();
-  // Whether the loop may run over i itself too (pair.hpp: self_pair_vanishes).
-  constexpr bool with_self = linear && detail::self_pair_vanishes<F, K>();
-  auto add = [&](std::size_t j) {
-    const P p(row, W, j);
-    if constexpr (fused)
-      if (linear || j != i) detail::setup_pair_of<F>(s, p, 0);  // linear: i only if with_self
-    sum += contribution(p);
-  };
-  const Index* const first = v.nl.indices.data() + v.nl.offsets[i];
-  const Index* const last = v.nl.indices.data() + v.nl.offsets[i + 1];
-  if constexpr (with_self) {
-    // The self pair adds exactly +-0 to the setup and the sum (F says so),
-    // which leaves their bits as they were (a sum that starts at +0 is never
-    // -0): one loop over the row. Searching for i in the row, or branching
-    // on it, mispredicts about once per row of a disordered set.
-    for (const Index* it = first; it != last; ++it) add(*it);
-  } else if constexpr (linear) {
-    // A linear formula's self pair contributes (f_i - f_i) c_ii = 0 (its
-    // coefficient may not even be finite there: spiky's lapW(0)); the row is
-    // sorted, so the pairs before and after i are two plain loops.
-    const Index* self = std::lower_bound(first, last, static_cast<Index>(i));
-    for (const Index* it = first; it != self; ++it) add(*it);
-    if (self != last && *self == i) ++self;
-    for (const Index* it = self; it != last; ++it) add(*it);
-  } else {
-    for (const Index* it = first; it != last; ++it) add(*it);
+  detail::RowSum<F, Wrap, K, D, Value> r(v, W, f, i);
+  for (std::size_t k = 0; k < r.count(); ++k) r.add(k, f);
+  return r.result();
+}
+
+/// Formula F at particles a and b, into out_a and out_b: evaluate_row's
+/// values, bit for bit, with the two rows' pairs added in turn. Each row's
+/// sums are chains of dependent adds (one thread, neighbour order: the
+/// reason results do not depend on the thread count); two rows give the
+/// processor two independent chains, and one row's finish (the corrected
+/// gradient's 2 x 2 inverse, the consistent Laplacians' square system)
+/// overlaps the other's pairs. The first-call operators with a setup run
+/// 5-12 % faster this way (README, "the eleventh pass"); those without, the
+/// same.
+template <class F, bool Wrap = true, class K, int D, class Value, class R>
+void evaluate_two_rows(const View<D>& v, const K& kernel, std::span<const Value> field, std::size_t a,
+                       std::size_t b, R& out_a, R& out_b) {
+  const K W = kernel;
+  const Value* f = field.data();
+  detail::RowSum<F, Wrap, K, D, Value> ra(v, W, f, a), rb(v, W, f, b);
+  const std::size_t common = std::min(ra.count(), rb.count());
+  for (std::size_t k = 0; k < common; ++k) {
+    ra.add(k, f);
+    rb.add(k, f);
   }
-  if constexpr (fused) detail::setup_finish_of<F>(s, row, 0);
-  return detail::finish_of<F>(s, row, sum);
+  for (std::size_t k = common; k < ra.count(); ++k) ra.add(k, f);
+  for (std::size_t k = common; k < rb.count(); ++k) rb.add(k, f);
+  out_a = ra.result();
+  out_b = rb.result();
 }
 
 /// The weights of linear formula F's row i: calls visit(k, j, w_ij) for each
@@ -327,8 +396,19 @@ auto evaluate(const View<D>& v, const Kernel<D>& W, std::span<const Value> field
     }
   }
   visit_loop(v.ps, W, [&]<bool Wrap>(const auto& K) {
+    if constexpr (D == 2) {
+      // Rows 2q and 2q + 1 together (evaluate_two_rows), an odd last row alone.
+      const std::size_t twos = m / 2;
 #pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < m; ++k) out[k] = evaluate_row<F, Wrap>(v, K, field, rows(k));
+      for (std::size_t q = 0; q < twos; ++q)
+        evaluate_two_rows<F, Wrap>(v, K, field, rows(2 * q), rows(2 * q + 1), out[2 * q], out[2 * q + 1]);
+      if (m % 2 == 1) out[m - 1] = evaluate_row<F, Wrap>(v, K, field, rows(m - 1));
+    } else {
+      // In 3D two rows' state (the corrected gradient's 6 moment sums and 3
+      // sums each) outgrows the 16 SSE registers: pairs measured 0-7 % slower.
+#pragma omp parallel for schedule(static)
+      for (std::size_t k = 0; k < m; ++k) out[k] = evaluate_row<F, Wrap>(v, K, field, rows(k));
+    }
   });
   return out;
 }
