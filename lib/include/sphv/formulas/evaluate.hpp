@@ -267,11 +267,9 @@ auto evaluate_row(const View<D>& v, const K& kernel, std::span<const Value> fiel
 /// values, bit for bit, with the two rows' pairs added in turn. Each row's
 /// sums are chains of dependent adds (one thread, neighbour order: the
 /// reason results do not depend on the thread count); two rows give the
-/// processor two independent chains, and one row's finish (the corrected
-/// gradient's 2 x 2 inverse, the consistent Laplacians' square system)
-/// overlaps the other's pairs. The first-call operators with a setup run
-/// 5-12 % faster this way (README, "the eleventh pass"); those without, the
-/// same.
+/// processor two independent chains. In 2D the consistent Laplacians run
+/// 10-13 % faster this way, the other operators within a few per cent
+/// (README, "the eleventh pass"); in 3D two rows do not fit the registers.
 template <class F, bool Wrap = true, class K, int D, class Value, class R>
 void evaluate_two_rows(const View<D>& v, const K& kernel, std::span<const Value> field, std::size_t a,
                        std::size_t b, R& out_a, R& out_b) {
