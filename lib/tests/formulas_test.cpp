@@ -206,16 +206,10 @@ TEST(Formulas, RegistriesNameEveryFormulaOnce) {
   EXPECT_EQ(parse_divergence_formula("corrected"), DivergenceFormula::Corrected);
 }
 
-/// evaluate<F> takes the rows two at a time (evaluate_two_rows); each row
-/// keeps the bits of evaluate_row, the row alone: the same sums in the same
-/// order. Every registered formula and the test-only two-pass one, every
-/// kernel, 2D and 3D, an odd and an even number of rows, and a selection
-/// that pairs each row with another partner (rows of different lengths:
-/// the band's edge has fewer neighbours).
 /// Bit for bit, entry by entry, except that a NaN equals any NaN: which
 /// operand's NaN an x86 instruction passes on (its sign, its payload)
-/// depends on the operand order GCC chose, which differs between this test's
-/// build of a loop and the library's.
+/// depends on the operand order GCC chose, which may differ between the
+/// two-row loop and the one-row loop.
 template <class T>
 bool same_bits_or_both_nan(const T& a, const T& b) {
   if constexpr (std::is_arithmetic_v<T>) {
@@ -227,6 +221,12 @@ bool same_bits_or_both_nan(const T& a, const T& b) {
   }
 }
 
+/// evaluate<F> takes the rows two at a time in 2D (evaluate_two_rows) and
+/// one at a time in 3D; each row keeps the bits of evaluate_row, the row
+/// alone: the same sums in the same order. Every registered formula and the
+/// test-only two-pass one, every kernel, 2D and 3D, an odd and an even
+/// number of rows, and a selection that pairs each row with another partner
+/// (rows of different lengths: the band's edge has fewer neighbours).
 template <int D>
 void expect_rows_in_pairs_are_rows_alone(KernelType k, std::size_t& compared) {
   const auto s = jittered<D>(k, D == 2 ? 0.1 : 0.25, 9);
